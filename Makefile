@@ -1,0 +1,73 @@
+# ladar-book: every target sets up .venv first when it is missing or older than its inputs.
+SHELL := /bin/bash
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.ladar-installed
+EXTRAS := book,test,open3d,dask,ros
+
+# QUICK=1 runs the chapters at reduced scale (what CI and the tests do); the default is full scale.
+QUICK ?= 0
+MODE := $(if $(filter 1 true True,$(QUICK)),quick,full)
+OUT := build/$(MODE)
+CHAPTERS := $(sort $(wildcard book/[0-9][0-9]_*.py))
+EXECUTED := $(patsubst book/%.py,$(OUT)/notebooks/%.ipynb,$(CHAPTERS))
+PKG_SOURCES := $(shell find ladar_core -name '*.py' 2>/dev/null)
+
+.PHONY: help setup test book chapters lab bench lint clean distclean
+.DEFAULT_GOAL := help
+
+help:
+	@echo "make book    execute every chapter and build the HTML book (build/html/index.html)"
+	@echo "make test    run the test suite"
+	@echo "make lab     open the chapters in JupyterLab"
+	@echo "make bench   run the benchmarks (build/bench.json)"
+	@echo "make lint    ruff"
+	@echo "make clean   remove build/ (distclean also removes .venv)"
+	@echo "QUICK=1      run chapters at reduced scale"
+
+setup: $(STAMP)
+
+$(STAMP): pyproject.toml requirements.lock
+	@if ! $(BIN)/python -c 'import sys; assert sys.version_info[:2] == (3, 11)' 2>/dev/null; then \
+		echo "creating $(VENV) with $(PYTHON)"; rm -rf $(VENV); $(PYTHON) -m venv $(VENV); fi
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -c requirements.lock -e '.[$(EXTRAS)]'
+	$(BIN)/python -c 'from ladar_core.open3d_support import import_open3d; import_open3d()'
+	@touch $(STAMP)
+
+test: $(STAMP)
+	$(BIN)/python -m pytest
+
+chapters: $(EXECUTED)
+
+$(OUT)/notebooks/%.ipynb: book/%.py $(PKG_SOURCES) $(STAMP)
+	@mkdir -p $(@D) $(OUT)/results
+	$(BIN)/jupytext --to ipynb --output - $< | \
+		$(BIN)/papermill - $@ --cwd book --kernel python3 --progress-bar \
+		-p QUICK $(if $(filter quick,$(MODE)),True,False) -p RESULTS_DIR $(abspath $(OUT)/results)
+
+book: $(EXECUTED)
+	@rm -rf $(OUT)/book-src && mkdir -p $(OUT)/book-src
+	cp book/_config.yml book/_toc.yml book/*.md $(OUT)/book-src/
+	cp $(EXECUTED) $(OUT)/book-src/
+	$(BIN)/jupyter-book build $(OUT)/book-src --path-output $(OUT)/jb --warningiserror --keep-going
+	@rm -rf build/html && cp -r $(OUT)/jb/_build/html build/html
+	@echo "book: $(abspath build/html/index.html)"
+
+lab: $(STAMP)
+	$(BIN)/jupyter lab --notebook-dir=book
+
+bench: $(STAMP)
+	@mkdir -p build
+	$(BIN)/python bench/run.py --output build/bench.json
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+clean:
+	rm -rf build .pytest_cache .ruff_cache .hypothesis
+
+distclean: clean
+	rm -rf $(VENV) *.egg-info

@@ -1,0 +1,166 @@
+"""Reference frames and planar rigid motions.
+
+Conventions, stated once for the whole package:
+
+* Angles are in radians. Headings and beam angles increase counter-clockwise.
+* A 2D pose is ``(x, y, psi)``: position in metres in the navigation frame (x east, y north,
+  the thesis's ENU frame seen from above) and heading ``psi`` counter-clockwise from +x.
+* A pose ``T_a_b`` maps coordinates in frame ``b`` into frame ``a``: a point ``p_b`` seen in
+  frame ``b`` is ``R(psi) @ p_b + (x, y)`` in frame ``a``. ``compose(T_a_b, T_b_c) = T_a_c``.
+* ``relative(T_w_a, T_w_b) = T_a_b`` is the motion from ``a`` to ``b`` expressed in frame ``a``;
+  this is what a scan matcher estimates between a reference scan ``a`` and a current scan ``b``.
+
+All functions accept a single pose of shape ``(3,)`` or a stack of shape ``(..., 3)`` and
+broadcast.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = [
+    "check_poses",
+    "compose",
+    "inverse",
+    "relative",
+    "rotation_2d",
+    "transform_points",
+    "wrap_angle",
+]
+
+
+def wrap_angle(angle):
+    """Wrap angles to the interval [-pi, pi).
+
+    Parameters
+    ----------
+    angle : array_like
+        Angles in radians, any shape.
+
+    Returns
+    -------
+    numpy.ndarray or float
+        The same angles in [-pi, pi).
+    """
+    wrapped = np.mod(np.asarray(angle, dtype=float) + np.pi, 2.0 * np.pi) - np.pi
+    return wrapped if wrapped.ndim else float(wrapped)
+
+
+def check_poses(poses, name="pose"):
+    """Validate 2D poses and return them as a float array.
+
+    Parameters
+    ----------
+    poses : array_like, shape (..., 3)
+        Poses ``(x, y, psi)`` in metres and radians.
+    name : str
+        Name used in the error message.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+
+    Raises
+    ------
+    ValueError
+        If the last axis is not of length 3 or any entry is not finite.
+    """
+    arr = np.asarray(poses, dtype=float)
+    if arr.ndim == 0 or arr.shape[-1] != 3:
+        raise ValueError(f"Expected {name} with shape (..., 3) as (x, y, psi), got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"Expected finite {name}, got non-finite values")
+    return arr
+
+
+def rotation_2d(psi):
+    """Rotation matrices for headings ``psi``.
+
+    Parameters
+    ----------
+    psi : array_like, shape (...)
+        Angles in radians.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 2, 2)
+        ``[[cos, -sin], [sin, cos]]``: rotates body-frame vectors into the navigation frame.
+    """
+    psi = np.asarray(psi, dtype=float)
+    c, s = np.cos(psi), np.sin(psi)
+    return np.stack([np.stack([c, -s], axis=-1), np.stack([s, c], axis=-1)], axis=-2)
+
+
+def compose(a_from_b, b_from_c):
+    """Compose two poses: ``a_from_c = a_from_b o b_from_c``.
+
+    Parameters
+    ----------
+    a_from_b, b_from_c : array_like, shape (..., 3)
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+    """
+    a = check_poses(a_from_b, "a_from_b")
+    b = check_poses(b_from_c, "b_from_c")
+    c, s = np.cos(a[..., 2]), np.sin(a[..., 2])
+    x = a[..., 0] + c * b[..., 0] - s * b[..., 1]
+    y = a[..., 1] + s * b[..., 0] + c * b[..., 1]
+    psi = wrap_angle(a[..., 2] + b[..., 2])
+    return np.stack(np.broadcast_arrays(x, y, psi), axis=-1)
+
+
+def inverse(a_from_b):
+    """Invert poses: ``b_from_a``.
+
+    Parameters
+    ----------
+    a_from_b : array_like, shape (..., 3)
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+    """
+    p = check_poses(a_from_b, "a_from_b")
+    c, s = np.cos(p[..., 2]), np.sin(p[..., 2])
+    x = -c * p[..., 0] - s * p[..., 1]
+    y = s * p[..., 0] - c * p[..., 1]
+    return np.stack([x, y, wrap_angle(-p[..., 2])], axis=-1)
+
+
+def relative(world_from_a, world_from_b):
+    """Motion from pose ``a`` to pose ``b`` expressed in frame ``a``: ``a_from_b``.
+
+    Parameters
+    ----------
+    world_from_a, world_from_b : array_like, shape (..., 3)
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+    """
+    return compose(inverse(world_from_a), world_from_b)
+
+
+def transform_points(a_from_b, points_b):
+    """Map points from frame ``b`` into frame ``a``.
+
+    Parameters
+    ----------
+    a_from_b : array_like, shape (3,)
+        One pose.
+    points_b : array_like, shape (n, 2)
+        Points in metres in frame ``b``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 2)
+    """
+    pose = check_poses(a_from_b, "a_from_b")
+    if pose.shape != (3,):
+        raise ValueError(f"Expected one pose with shape (3,), got {pose.shape}")
+    pts = np.asarray(points_b, dtype=float)
+    if pts.ndim != 2 or pts.shape[1] != 2:
+        raise ValueError(f"Expected points with shape (n, 2), got {pts.shape}")
+    return pts @ rotation_2d(pose[2]).T + pose[:2]

@@ -1,0 +1,26 @@
+"""Reading and writing files: CARMEN laser logs, TUM trajectories, trajectory CSV, scene JSON.
+
+Every reader raises :class:`FileFormatError` naming the file and line on malformed input;
+the CARMEN reader can instead skip bad lines and count them (``strict=False``).
+"""
+
+from .carmen import LaserLog, SkippedLine, read_carmen, write_carmen
+from .errors import FileFormatError
+from .scene_json import read_scene, write_scene
+from .trajectory_csv import read_trajectory_csv, write_trajectory_csv
+from .tum import TumTrajectory, read_tum, write_tum
+
+__all__ = [
+    "FileFormatError",
+    "LaserLog",
+    "SkippedLine",
+    "TumTrajectory",
+    "read_carmen",
+    "read_scene",
+    "read_trajectory_csv",
+    "read_tum",
+    "write_carmen",
+    "write_scene",
+    "write_trajectory_csv",
+    "write_tum",
+]

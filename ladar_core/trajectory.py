@@ -1,0 +1,265 @@
+"""Planar vehicle trajectories: time-stamped 2D poses, interpolation, built-ins.
+
+A :class:`Trajectory2D` holds poses ``(x, y, psi)`` of the vehicle at strictly increasing
+times and interpolates between them (linearly in position, along the shortest turn in heading),
+which is what the simulator needs to place each beam at its own time. Files: CSV with the
+columns ``t, x, y, yaw`` (:func:`ladar_core.io.read_trajectory_csv`) and TUM.
+
+Built-in trajectories
+---------------------
+``ant-loop``
+    A 1 m/s flight around the horseshoe of the ``ant`` scene and back near the start (out along a
+    lane 2.5 m from the outer walls, back along one 2.5 m from the office's walls; about 66 m
+    in 66 s), heading along the direction of travel so that it turns freely; corners rounded.
+``ant-hover``
+    10 s stationary in the west arm of the ``ant`` scene, heading 30 deg.
+``hallway-walk``
+    Straight down the middle of the ``hallway`` scene at 1 m/s for 60 s, heading along it.
+``room100-point``
+    1 s stationary at (10, 10) with heading -45 deg, the pose of Fig 3.2 and 3.3.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from .frames import check_poses, wrap_angle
+
+__all__ = [
+    "BUILTIN_TRAJECTORIES",
+    "Trajectory2D",
+    "builtin_trajectory",
+    "stationary",
+    "trajectory_from_waypoints",
+]
+
+_TIME_TOLERANCE = 1e-9
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Trajectory2D:
+    """Vehicle poses at strictly increasing times.
+
+    Parameters
+    ----------
+    times : array_like, shape (N,)
+        Seconds, strictly increasing, N >= 1.
+    poses : array_like, shape (N, 3)
+        ``(x, y, psi)`` in metres and radians, navigation frame.
+    name : str
+
+    Raises
+    ------
+    ValueError
+        On wrong shapes, non-finite values, or times that do not increase.
+    """
+
+    times: np.ndarray
+    poses: np.ndarray
+    name: str = "trajectory"
+
+    def __post_init__(self):
+        times = np.array(self.times, dtype=float).reshape(-1)
+        poses = check_poses(self.poses, "poses").reshape(-1, 3).copy()
+        if poses.shape[0] != times.shape[0] or times.size == 0:
+            raise ValueError(
+                f"Expected one pose per time stamp and at least one, got {times.size} times "
+                f"and {poses.shape[0]} poses"
+            )
+        if not np.all(np.isfinite(times)):
+            raise ValueError("Expected finite time stamps")
+        steps = np.diff(times)
+        if np.any(steps <= 0):
+            i = int(np.flatnonzero(steps <= 0)[0]) + 1
+            raise ValueError(
+                f"trajectory time stamps must increase: t[{i}] = {times[i]:.6f} s after "
+                f"t[{i - 1}] = {times[i - 1]:.6f} s"
+            )
+        poses[:, 2] = wrap_angle(poses[:, 2])
+        for arr in (times, poses):
+            arr.setflags(write=False)
+        object.__setattr__(self, "times", times)
+        object.__setattr__(self, "poses", poses)
+
+    def __len__(self) -> int:
+        return self.times.size
+
+    @property
+    def start(self) -> float:
+        """First time stamp, seconds."""
+        return float(self.times[0])
+
+    @property
+    def end(self) -> float:
+        """Last time stamp, seconds."""
+        return float(self.times[-1])
+
+    @property
+    def duration(self) -> float:
+        """Seconds from the first to the last pose."""
+        return self.end - self.start
+
+    @property
+    def path_length(self) -> float:
+        """Length of the polyline through the positions, metres."""
+        return float(np.sum(np.linalg.norm(np.diff(self.poses[:, :2], axis=0), axis=1)))
+
+    def interpolate(self, times) -> np.ndarray:
+        """Poses at ``times``.
+
+        Parameters
+        ----------
+        times : array_like, shape (...)
+            Seconds within ``[start, end]``.
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 3)
+            Positions linear in time, headings along the shorter turn between samples.
+
+        Raises
+        ------
+        ValueError
+            If a time lies outside the trajectory.
+        """
+        t = np.asarray(times, dtype=float)
+        if t.size and (
+            not np.all(np.isfinite(t))
+            or t.min() < self.start - _TIME_TOLERANCE
+            or t.max() > self.end + _TIME_TOLERANCE
+        ):
+            raise ValueError(
+                f"times {np.nanmin(t):.6f}-{np.nanmax(t):.6f} s lie outside trajectory "
+                f"{self.name!r} ({self.start:.6f}-{self.end:.6f} s)"
+            )
+        if len(self) == 1:
+            return np.broadcast_to(self.poses[0], (*t.shape, 3)).copy()
+        heading = np.unwrap(self.poses[:, 2])
+        out = np.empty((*t.shape, 3))
+        out[..., 0] = np.interp(t, self.times, self.poses[:, 0])
+        out[..., 1] = np.interp(t, self.times, self.poses[:, 1])
+        out[..., 2] = wrap_angle(np.interp(t, self.times, heading))
+        return out
+
+    def resample(self, times) -> Trajectory2D:
+        """A trajectory with the poses interpolated at ``times``."""
+        return Trajectory2D(times, self.interpolate(times), name=self.name)
+
+
+def stationary(pose, duration: float, *, rate: float = 100.0, name: str = "stationary"):
+    """A vehicle standing still at ``pose`` for ``duration`` seconds.
+
+    Parameters
+    ----------
+    pose : array_like, shape (3,)
+    duration : float
+        Seconds, > 0.
+    rate : float
+        Samples per second.
+    """
+    if not duration > 0:
+        raise ValueError(f"Expected a positive duration, got {duration!r}")
+    times = np.arange(0.0, duration + 0.5 / rate, 1.0 / rate)
+    return Trajectory2D(times, np.tile(check_poses(pose), (times.size, 1)), name=name)
+
+
+def _round_corners(points: np.ndarray, iterations: int) -> np.ndarray:
+    """Chaikin corner cutting of an open polyline (end points kept)."""
+    for _ in range(iterations):
+        a, b = points[:-1], points[1:]
+        cut = np.empty((2 * len(a), 2))
+        cut[0::2] = 0.75 * a + 0.25 * b
+        cut[1::2] = 0.25 * a + 0.75 * b
+        points = np.vstack([points[:1], cut, points[-1:]])
+    return points
+
+
+def trajectory_from_waypoints(
+    waypoints,
+    speed: float,
+    *,
+    rate: float = 100.0,
+    heading: float | None = None,
+    corner_rounding: int = 4,
+    name: str = "waypoints",
+) -> Trajectory2D:
+    """A constant-speed path through waypoints with rounded corners.
+
+    Parameters
+    ----------
+    waypoints : array_like, shape (K, 2)
+        Metres, K >= 2.
+    speed : float
+        Metres per second, > 0.
+    rate : float
+        Samples per second of the result.
+    heading : float, optional
+        A fixed heading in radians; by default the vehicle heads along its direction of travel.
+    corner_rounding : int
+        Chaikin iterations; 0 keeps sharp corners.
+    name : str
+
+    Returns
+    -------
+    Trajectory2D
+    """
+    pts = np.asarray(waypoints, dtype=float)
+    if pts.ndim != 2 or pts.shape[1] != 2 or pts.shape[0] < 2 or not np.all(np.isfinite(pts)):
+        raise ValueError(f"Expected finite waypoints with shape (K >= 2, 2), got {pts.shape}")
+    if not speed > 0:
+        raise ValueError(f"Expected a positive speed, got {speed!r}")
+    path = _round_corners(pts, corner_rounding)
+    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    keep = np.concatenate([[True], seg > 1e-12])
+    path = path[keep]
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+    if arc[-1] <= 0:
+        raise ValueError("Expected waypoints that are not all at one place")
+    duration = arc[-1] / speed
+    times = np.arange(0.0, duration + 0.5 / rate, 1.0 / rate)
+    s = np.minimum(times * speed, arc[-1])
+    xy = np.column_stack([np.interp(s, arc, path[:, 0]), np.interp(s, arc, path[:, 1])])
+    if heading is None:
+        tangent = np.diff(path, axis=0)
+        seg_heading = np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
+        mid_arc = 0.5 * (arc[:-1] + arc[1:])
+        psi = np.interp(s, mid_arc, seg_heading)
+    else:
+        psi = np.full(times.size, float(heading))
+    return Trajectory2D(times, np.column_stack([xy, psi]), name=name)
+
+
+def _ant_loop() -> Trajectory2D:
+    outbound = [(2.5, 2.5), (2.5, 12.5), (18.5, 12.5), (18.5, 2.5)]
+    inbound = [(16.5, 2.5), (16.5, 10.5), (4.5, 10.5), (4.5, 2.5)]
+    return trajectory_from_waypoints(outbound + inbound, speed=1.0, name="ant-loop")
+
+
+BUILTIN_TRAJECTORIES = {
+    "ant-loop": _ant_loop,
+    "ant-hover": lambda: stationary((3.5, 6.0, math.radians(30.0)), 10.0, name="ant-hover"),
+    "hallway-walk": lambda: trajectory_from_waypoints(
+        [(10.0, 1.25), (70.0, 1.25)], speed=1.0, corner_rounding=0, name="hallway-walk"
+    ),
+    "room100-point": lambda: stationary(
+        (10.0, 10.0, math.radians(-45.0)), 1.0, name="room100-point"
+    ),
+}
+
+
+def builtin_trajectory(name: str) -> Trajectory2D:
+    """Return a built-in trajectory by name.
+
+    Raises
+    ------
+    KeyError
+        Naming the built-ins when ``name`` is not one of them.
+    """
+    try:
+        return BUILTIN_TRAJECTORIES[name.strip().lower()]()
+    except KeyError:
+        known = ", ".join(BUILTIN_TRAJECTORIES)
+        raise KeyError(f"unknown trajectory {name!r}; built-in trajectories: {known}") from None
