@@ -386,7 +386,8 @@ def write_carmen(
         (a 180 deg scanner), ``ROBOTLASER1`` otherwise (a 360 deg scanner must be written so).
     hostname : str
     precision : int
-        Decimals of ranges, poses and time stamps.
+        Decimals of ranges, poses and time stamps. Beam geometry is written exactly (shortest
+        round-trip form).
     accuracy : float
         The ``accuracy`` field of ``ROBOTLASER1`` (range 1-sigma, metres).
 
@@ -427,7 +428,7 @@ def write_carmen(
                 if not np.allclose(scan.angles, uniform, rtol=0, atol=1e-9):
                     raise ValueError(f"scan {i}: ROBOTLASER1 needs evenly spaced beam angles")
                 geometry = (
-                    f"0 {scan.angles[0]:.12f} {scan.field_of_view:.12f} {step:.12f} "
+                    f"0 {float(scan.angles[0])!r} {scan.field_of_view!r} {step!r} "
                     f"{scan.max_range:.{p}f} {accuracy:.{p}f} 0"
                 )
                 out.write(

@@ -1,0 +1,146 @@
+"""The ``ladar`` command: ``simulate``, exit status and messages."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from ladar_core.cli import main
+from ladar_core.io import read_carmen, read_tum, write_trajectory_csv
+from ladar_core.trajectory import trajectory_from_waypoints
+
+
+def _ladar(*args, cwd=None):
+    return subprocess.run(
+        [sys.executable, "-m", "ladar_core.cli", *map(str, args)],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        check=False,
+    )
+
+
+def test_simulate_writes_robotlaser1_and_truth(tmp_path):
+    out, truth = tmp_path / "sim.clf", tmp_path / "sim.tum"
+    status = main(
+        [
+            "simulate",
+            "--scene",
+            "ant",
+            "--trajectory",
+            "ant-loop",
+            "--noise",
+            "0.02",
+            "--seed",
+            "5",
+            "-o",
+            str(out),
+            "--truth",
+            str(truth),
+        ]
+    )
+    assert status == 0
+    log = read_carmen(out)
+    tum = read_tum(truth)
+    assert set(log.messages) == {"ROBOTLASER1"}
+    assert len(log) == len(tum) > 500
+    np.testing.assert_allclose(tum.times, log.times, atol=1e-6)
+    assert len(log.scans[0]) == 720
+    np.testing.assert_allclose(tum.poses_2d()[0], [2.5, 2.5, np.pi / 2], atol=1e-6)
+
+
+def test_simulate_180_degree_sensor_writes_flaser_at_the_rate_asked(tmp_path):
+    out = tmp_path / "lms.clf"
+    status = main(
+        [
+            "simulate",
+            "--scene",
+            "ant",
+            "--trajectory",
+            "ant-loop",
+            "--sensor",
+            "lms-200",
+            "--rate",
+            "5",
+            "-o",
+            str(out),
+        ]
+    )
+    assert status == 0
+    log = read_carmen(out)
+    assert set(log.messages) == {"FLASER"}
+    np.testing.assert_allclose(np.diff(log.times), 0.2, atol=1e-6)
+
+
+def test_same_seed_same_log_other_seed_other_log(tmp_path):
+    args = ["simulate", "--scene", "hallway", "--trajectory", "hallway-walk", "--noise", "0.02"]
+    for name, seed in [("a", 1), ("b", 1), ("c", 2)]:
+        assert main([*args, "--seed", str(seed), "-o", str(tmp_path / f"{name}.clf")]) == 0
+    a, b, c = ((tmp_path / f"{n}.clf").read_text() for n in "abc")
+    assert a == b
+    assert a != c
+
+
+def test_trajectory_from_csv_and_scene_from_json(tmp_path):
+    path = tmp_path / "line.csv"
+    write_trajectory_csv(path, trajectory_from_waypoints([(2, 2), (2, 10)], speed=0.5))
+    from ladar_core.io import write_scene
+    from ladar_core.scene import builtin_scene
+
+    write_scene(tmp_path / "ant.json", builtin_scene("ant"))
+    out = tmp_path / "x.clf"
+    assert (
+        main(
+            [
+                "simulate",
+                "--scene",
+                str(tmp_path / "ant.json"),
+                "--trajectory",
+                str(path),
+                "--noise",
+                "0",
+                "-o",
+                str(out),
+            ]
+        )
+        == 0
+    )
+    assert len(read_carmen(out)) == 160
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--scene", "nowhere", "--trajectory", "ant-loop"], "neither a built-in"),
+        (["--scene", "hallway", "--trajectory", "ant-loop"], "within 0.000 m of a wall"),
+        (["--scene", "ant", "--trajectory", "nope.csv"], "trajectory 'nope.csv'"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line(tmp_path, args, message):
+    result = _ladar("simulate", *args, "-o", tmp_path / "x.clf", cwd=tmp_path)
+    assert result.returncode == 2
+    assert message in result.stderr
+    assert "Traceback" not in result.stderr
+    assert result.stdout == ""
+
+
+def test_malformed_scene_file_is_named_with_its_line(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"schema": "ladar-scene",\n "version": 1,\n oops}\n')
+    result = _ladar("simulate", "--scene", bad, "--trajectory", "ant-loop", "-o", tmp_path / "x")
+    assert result.returncode == 2
+    assert f"{bad}:3: not valid JSON" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_console_script_is_installed():
+    import shutil
+
+    exe = shutil.which("ladar", path=str(__import__("pathlib").Path(sys.executable).parent))
+    assert exe is not None
+    result = subprocess.run([exe, "--version"], capture_output=True, text=True, check=False)
+    assert result.returncode == 0
+    assert result.stdout.startswith("ladar ")
