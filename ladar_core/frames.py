@@ -9,6 +9,12 @@ Conventions, stated once for the whole package:
   frame ``b`` is ``R(psi) @ p_b + (x, y)`` in frame ``a``. ``compose(T_a_b, T_b_c) = T_a_c``.
 * ``relative(T_w_a, T_w_b) = T_a_b`` is the motion from ``a`` to ``b`` expressed in frame ``a``;
   this is what a scan matcher estimates between a reference scan ``a`` and a current scan ``b``.
+* In 3D the navigation frame is East-North-Up and the body frame is x forward (the nose), y left,
+  z up. Attitude is roll ``phi`` about x, pitch ``theta`` about y, yaw ``psi`` about z, applied
+  as ``C_nav_body = Rz(psi) Ry(theta) Rx(phi)`` — the matrix of the thesis's eq 3.4. The thesis
+  draws its body y axis to the right and z down; with y left and z up instead, yaw is the same
+  counter-clockwise heading as in 2D and a level vehicle's scan plane is the nav x-y plane. A
+  positive roll lowers the right side; a positive pitch lowers the nose.
 
 All functions accept a single pose of shape ``(3,)`` or a stack of shape ``(..., 3)`` and
 broadcast.
@@ -19,9 +25,11 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = [
+    "check_attitudes",
     "check_poses",
     "compose",
     "inverse",
+    "nav_from_body_dcm",
     "relative",
     "rotation_2d",
     "transform_points",
@@ -164,3 +172,49 @@ def transform_points(a_from_b, points_b):
     if pts.ndim != 2 or pts.shape[1] != 2:
         raise ValueError(f"Expected points with shape (n, 2), got {pts.shape}")
     return pts @ rotation_2d(pose[2]).T + pose[:2]
+
+
+def check_attitudes(attitudes, name="attitude"):
+    """Validate attitudes ``(roll, pitch, yaw)`` in radians, shape (..., 3).
+
+    Raises
+    ------
+    ValueError
+        If the last axis is not of length 3 or any entry is not finite.
+    """
+    arr = np.asarray(attitudes, dtype=float)
+    if arr.ndim == 0 or arr.shape[-1] != 3:
+        raise ValueError(
+            f"Expected {name} with shape (..., 3) as (roll, pitch, yaw), got {arr.shape}"
+        )
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"Expected finite {name}, got non-finite values")
+    return arr
+
+
+def nav_from_body_dcm(roll, pitch, yaw):
+    """Direction cosine matrix from the body to the navigation frame (thesis eq 3.4).
+
+    ``C = Rz(yaw) @ Ry(pitch) @ Rx(roll)``; a body-frame vector ``v_b`` is ``C @ v_b`` in the
+    navigation frame.
+
+    Parameters
+    ----------
+    roll, pitch, yaw : array_like, shape (...)
+        Radians; broadcast together.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3, 3)
+    """
+    phi, theta, psi = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (roll, pitch, yaw)))
+    check_attitudes(np.stack([phi, theta, psi], axis=-1))
+    cf, sf = np.cos(phi), np.sin(phi)
+    ct, st = np.cos(theta), np.sin(theta)
+    cp, sp = np.cos(psi), np.sin(psi)
+    rows = [
+        [cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf],
+        [sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf],
+        [-st, ct * sf, ct * cf],
+    ]
+    return np.stack([np.stack(r, axis=-1) for r in rows], axis=-2)

@@ -26,11 +26,12 @@ import math
 
 import numpy as np
 
-from .frames import check_poses, wrap_angle
+from .frames import check_attitudes, check_poses, wrap_angle
 
 __all__ = [
     "BUILTIN_TRAJECTORIES",
     "Trajectory2D",
+    "Trajectory3D",
     "builtin_trajectory",
     "stationary",
     "trajectory_from_waypoints",
@@ -147,6 +148,107 @@ class Trajectory2D:
     def resample(self, times) -> Trajectory2D:
         """A trajectory with the poses interpolated at ``times``."""
         return Trajectory2D(times, self.interpolate(times), name=self.name)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Trajectory3D:
+    """Vehicle positions and attitudes at strictly increasing times (a flying vehicle).
+
+    Parameters
+    ----------
+    times : array_like, shape (N,)
+        Seconds, strictly increasing, N >= 1.
+    positions : array_like, shape (N, 3)
+        ``(x, y, z)`` in metres, navigation frame (East, North, Up).
+    attitudes : array_like, shape (N, 3)
+        ``(roll, pitch, yaw)`` in radians (see :mod:`ladar_core.frames` for the convention).
+    name : str
+
+    Raises
+    ------
+    ValueError
+        On wrong shapes, non-finite values, or times that do not increase.
+    """
+
+    times: np.ndarray
+    positions: np.ndarray
+    attitudes: np.ndarray
+    name: str = "trajectory"
+
+    def __post_init__(self):
+        positions = np.array(self.positions, dtype=float).reshape(-1, 3)
+        if not np.all(np.isfinite(positions)):
+            raise ValueError("Expected finite positions")
+        attitudes = check_attitudes(self.attitudes, "attitudes").reshape(-1, 3).copy()
+        if positions.shape != attitudes.shape:
+            raise ValueError(
+                f"Expected one attitude per position, got {positions.shape} and {attitudes.shape}"
+            )
+        planar = Trajectory2D(self.times, np.column_stack([positions[:, :2], attitudes[:, 2]]))
+        attitudes[:, 2] = planar.poses[:, 2]
+        for arr in (positions, attitudes):
+            arr.setflags(write=False)
+        object.__setattr__(self, "times", planar.times)
+        object.__setattr__(self, "positions", positions)
+        object.__setattr__(self, "attitudes", attitudes)
+
+    def __len__(self) -> int:
+        return self.times.size
+
+    @property
+    def start(self) -> float:
+        """First time stamp, seconds."""
+        return float(self.times[0])
+
+    @property
+    def end(self) -> float:
+        """Last time stamp, seconds."""
+        return float(self.times[-1])
+
+    @property
+    def duration(self) -> float:
+        """Seconds from the first to the last sample."""
+        return self.end - self.start
+
+    def to_2d(self) -> Trajectory2D:
+        """The planar projection: ``(x, y, yaw)``."""
+        return Trajectory2D(
+            self.times, np.column_stack([self.positions[:, :2], self.attitudes[:, 2]]), self.name
+        )
+
+    def interpolate(self, times) -> tuple[np.ndarray, np.ndarray]:
+        """Positions and attitudes at ``times`` (linear; yaw along the shorter turn).
+
+        Parameters
+        ----------
+        times : array_like, shape (...)
+            Seconds within ``[start, end]``.
+
+        Returns
+        -------
+        positions : numpy.ndarray, shape (..., 3)
+        attitudes : numpy.ndarray, shape (..., 3)
+
+        Raises
+        ------
+        ValueError
+            If a time lies outside the trajectory.
+        """
+        planar = self.to_2d().interpolate(times)
+        t = np.asarray(times, dtype=float)
+        positions = np.empty((*t.shape, 3))
+        attitudes = np.empty((*t.shape, 3))
+        positions[..., :2] = planar[..., :2]
+        attitudes[..., 2] = planar[..., 2]
+        for out, column, source in (
+            (positions, 2, self.positions),
+            (attitudes, 0, self.attitudes),
+            (attitudes, 1, self.attitudes),
+        ):
+            out[..., column] = (
+                np.interp(t, self.times, source[:, column]) if len(self) > 1 else source[0, column]
+            )
+        return positions, attitudes
 
 
 def stationary(pose, duration: float, *, rate: float = 100.0, name: str = "stationary"):
