@@ -95,7 +95,7 @@ def _cast_block(seg: _SegmentTerms, circles: np.ndarray, origins, angles) -> np.
     ox = origins[:, 0:1]
     oy = origins[:, 1:2]
     best = np.full(angles.size, math.inf)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         if seg.count:
             inv_denom = dx * seg.ey
             inv_denom -= dy * seg.ex

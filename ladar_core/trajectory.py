@@ -9,8 +9,9 @@ Built-in trajectories
 ---------------------
 ``ant-loop``
     A 1 m/s flight around the horseshoe of the ``ant`` scene and back near the start (out along a
-    lane 2.5 m from the outer walls, back along one 2.5 m from the office's walls; about 66 m
-    in 66 s), heading along the direction of travel so that it turns freely; corners rounded.
+    lane 2.5 m from the outer walls, back along one 2.5 m from the office's walls; 56.4 m in
+    56.4 s once the corners are rounded), heading along the direction of travel so that it
+    turns freely.
 ``ant-hover``
     10 s stationary in the west arm of the ``ant`` scene, heading 30 deg.
 ``hallway-walk``
@@ -127,13 +128,14 @@ class Trajectory2D:
             If a time lies outside the trajectory.
         """
         t = np.asarray(times, dtype=float)
-        if t.size and (
-            not np.all(np.isfinite(t))
-            or t.min() < self.start - _TIME_TOLERANCE
-            or t.max() > self.end + _TIME_TOLERANCE
-        ):
+        if not np.all(np.isfinite(t)):
+            raise ValueError(f"Expected finite times to interpolate trajectory {self.name!r}")
+        outside = t.size and (
+            t.min() < self.start - _TIME_TOLERANCE or t.max() > self.end + _TIME_TOLERANCE
+        )
+        if outside:
             raise ValueError(
-                f"times {np.nanmin(t):.6f}-{np.nanmax(t):.6f} s lie outside trajectory "
+                f"times {t.min():.6f}-{t.max():.6f} s lie outside trajectory "
                 f"{self.name!r} ({self.start:.6f}-{self.end:.6f} s)"
             )
         if len(self) == 1:
@@ -321,7 +323,9 @@ def trajectory_from_waypoints(
     if arc[-1] <= 0:
         raise ValueError("Expected waypoints that are not all at one place")
     duration = arc[-1] / speed
-    times = np.arange(0.0, duration + 0.5 / rate, 1.0 / rate)
+    times = np.arange(0.0, duration, 1.0 / rate)
+    if duration - times[-1] > 1e-9:
+        times = np.append(times, duration)
     s = np.minimum(times * speed, arc[-1])
     xy = np.column_stack([np.interp(s, arc, path[:, 0]), np.interp(s, arc, path[:, 1])])
     if heading is None:
