@@ -51,6 +51,8 @@ def wrap_angle(angle):
         The same angles in [-pi, pi).
     """
     wrapped = np.mod(np.asarray(angle, dtype=float) + np.pi, 2.0 * np.pi) - np.pi
+    # np.mod can round a tiny negative sum up to exactly 2 pi, which would give +pi.
+    wrapped = np.where(wrapped >= np.pi, -np.pi, wrapped)
     return wrapped if wrapped.ndim else float(wrapped)
 
 
