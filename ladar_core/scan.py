@@ -148,14 +148,21 @@ class Scan:
         return float(np.median(np.diff(self.angles))) if len(self) > 1 else math.nan
 
     @property
+    def is_full_turn(self) -> bool:
+        """True when the beams close a whole revolution (the last beam neighbours the first)."""
+        if len(self) < 2:
+            return False
+        span = float(self.angles[-1] - self.angles[0])
+        return span + 1.5 * self.angular_resolution >= FULL_TURN
+
+    @property
     def field_of_view(self) -> float:
         """Angular span of the beams, radians: last minus first angle plus one step when the
         beams close a full revolution."""
         if len(self) < 2:
             return 0.0
         span = float(self.angles[-1] - self.angles[0])
-        step = self.angular_resolution
-        return span + step if span + step >= FULL_TURN - 1e-6 else span
+        return min(span + self.angular_resolution, FULL_TURN) if self.is_full_turn else span
 
     @property
     def beam_times(self) -> np.ndarray:

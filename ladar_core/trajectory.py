@@ -9,9 +9,9 @@ Built-in trajectories
 ---------------------
 ``ant-loop``
     A 1 m/s flight around the horseshoe of the ``ant`` scene and back near the start (out along a
-    lane 2.5 m from the outer walls, back along one 2.5 m from the office's walls; 56.4 m in
-    56.4 s once the corners are rounded), heading along the direction of travel so that it
-    turns freely.
+    lane 2.5 m from the outer walls, back along one 1.5-2.5 m from the office's walls, turning
+    round in the east arm; 56.1 m in 56.1 s once the corners are rounded), heading along the
+    direction of travel so that it turns freely (at most about 72 deg/s).
 ``ant-hover``
     10 s stationary in the west arm of the ``ant`` scene, heading 30 deg.
 ``hallway-walk``
@@ -340,7 +340,7 @@ def trajectory_from_waypoints(
 
 def _ant_loop() -> Trajectory2D:
     outbound = [(2.5, 2.5), (2.5, 12.5), (18.5, 12.5), (18.5, 2.5)]
-    inbound = [(16.5, 2.5), (16.5, 10.5), (4.5, 10.5), (4.5, 2.5)]
+    inbound = [(15.5, 2.5), (15.5, 10.5), (4.5, 10.5), (4.5, 2.5)]
     return trajectory_from_waypoints(outbound + inbound, speed=1.0, name="ant-loop")
 
 

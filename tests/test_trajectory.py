@@ -281,11 +281,10 @@ def test_ant_loop_heads_along_travel():
 
 
 def test_ant_loop_length_is_the_documented_56_m():
-    """trajectory.py documents ``ant-loop`` as 56.4 m in 56.4 s once the corners are rounded
-    (the sharp-cornered waypoint polyline is 66 m)."""
+    """trajectory.py documents ``ant-loop`` as 56.1 m in 56.1 s once the corners are rounded."""
     traj = builtin_trajectory("ant-loop")
-    assert traj.path_length == pytest.approx(56.4, abs=0.05)
-    assert traj.duration == pytest.approx(56.4, abs=0.05)
+    assert traj.path_length == pytest.approx(56.1, abs=0.05)
+    assert traj.duration == pytest.approx(56.1, abs=0.05)
 
 
 def test_ant_hover():

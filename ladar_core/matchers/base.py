@@ -1,0 +1,210 @@
+"""The matcher interface: ``match(reference, current, prior=None) -> MatchResult``.
+
+A matcher estimates the rigid motion of the vehicle between two scans: the pose of the vehicle at
+the current scan expressed in its frame at the reference scan (``reference_from_current``,
+see :mod:`ladar_core.frames`). Matchers work on the scanner's points; :class:`Matcher` turns the
+scanner's motion into the vehicle's with the scans' ``sensor_pose`` (mounting), so a scanner
+mounted off the vehicle's origin gives the vehicle's motion.
+
+Every matcher answers; none raises on bad scans. A match that cannot be trusted — too few valid
+points, no single correlation maximum, a refinement that did not converge — comes back with
+``usable=False`` and the reason.
+"""
+
+from __future__ import annotations
+
+import abc
+import collections
+import dataclasses
+import math
+from typing import Any
+
+import numpy as np
+
+from ..frames import check_poses, compose, inverse
+from ..scan import Scan
+
+__all__ = ["MatchResult", "Matcher", "MotionPrior", "as_prior"]
+
+
+@dataclasses.dataclass(frozen=True)
+class MotionPrior:
+    """What is known of the motion before matching.
+
+    Attributes
+    ----------
+    pose : numpy.ndarray, shape (3,)
+        Predicted ``reference_from_current`` motion ``(x, y, psi)`` (for instance a constant
+        velocity prediction, or a gyro's turn with zero translation).
+    rotation_window : float
+        Largest deviation of the rotation from ``pose[2]`` to search, radians (a maximum turn rate
+        times the time between the scans).
+    translation_window : float
+        Largest deviation of the translation from ``pose[:2]`` to search, metres, per axis.
+    """
+
+    pose: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(3))
+    rotation_window: float = math.pi
+    translation_window: float = math.inf
+
+    def __post_init__(self):
+        pose = check_poses(self.pose, "prior pose")
+        if pose.shape != (3,):
+            raise ValueError(f"Expected a prior pose with shape (3,), got {pose.shape}")
+        if not self.rotation_window > 0 or not self.translation_window > 0:
+            raise ValueError("Expected positive prior windows")
+        object.__setattr__(self, "pose", pose)
+
+
+def as_prior(prior) -> MotionPrior | None:
+    """``None``, a :class:`MotionPrior`, or a pose ``(x, y, psi)`` (windows unbounded)."""
+    if prior is None or isinstance(prior, MotionPrior):
+        return prior
+    return MotionPrior(pose=np.asarray(prior, dtype=float))
+
+
+@dataclasses.dataclass(frozen=True)
+class MatchResult:
+    """The outcome of matching two scans.
+
+    Attributes
+    ----------
+    pose : numpy.ndarray, shape (3,)
+        ``reference_from_current`` motion of the vehicle ``(x, y, psi)``, metres and radians.
+        NaN when the matcher could not estimate anything.
+    usable : bool
+        Whether the estimate can be trusted as an update.
+    reason : str
+        Why it is not usable ("" when it is).
+    quality : float
+        0 (worthless) to 1 (sharp, unambiguous match); matcher-specific, comparable within one
+        matcher.
+    degenerate_x, degenerate_y : bool
+        The translation along the reference vehicle frame's x (y) axis is not constrained by the
+        scans (a hallway along that axis): the number along it is not to be trusted.
+    covariance : numpy.ndarray, shape (3, 3)
+        Covariance-like uncertainty of ``pose`` (m², m·rad, rad²); infinite along degenerate
+        directions, NaN when not estimated.
+    diagnostics : dict
+        Matcher-specific intermediate results (histograms, correlation curves) for plotting.
+    """
+
+    pose: np.ndarray
+    usable: bool
+    reason: str = ""
+    quality: float = 0.0
+    degenerate_x: bool = False
+    degenerate_y: bool = False
+    covariance: np.ndarray = dataclasses.field(default_factory=lambda: np.full((3, 3), np.nan))
+    diagnostics: dict[str, Any] = dataclasses.field(default_factory=dict, repr=False)
+
+    @property
+    def degenerate(self) -> bool:
+        """True when any translation axis is unconstrained."""
+        return self.degenerate_x or self.degenerate_y
+
+    @classmethod
+    def failure(cls, reason: str, **diagnostics) -> MatchResult:
+        """An unusable result with no estimate."""
+        return cls(pose=np.full(3, np.nan), usable=False, reason=reason, diagnostics=diagnostics)
+
+
+def _axes_to_vehicle(result: MatchResult, mount_yaw: float) -> dict:
+    """Covariance and per-axis flags turned from the reference sensor's axes to the vehicle's."""
+    if mount_yaw == 0.0:
+        return {}
+    c, s = math.cos(mount_yaw), math.sin(mount_yaw)
+    rotate = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    with np.errstate(invalid="ignore"):
+        covariance = rotate @ result.covariance @ rotate.T
+    quarter_turns = mount_yaw / (math.pi / 2)
+    if abs(quarter_turns - round(quarter_turns)) < 1e-9:
+        flags = (result.degenerate_x, result.degenerate_y)
+        if round(quarter_turns) % 2:
+            flags = flags[::-1]
+    else:
+        flags = (result.degenerate,) * 2
+    return {"covariance": covariance, "degenerate_x": flags[0], "degenerate_y": flags[1]}
+
+
+class Matcher(abc.ABC):
+    """Base class: subclasses implement :meth:`match_points` on the scanner's frame.
+
+    Attributes
+    ----------
+    name : str
+        Short name used on the command line.
+    min_points : int
+        Fewest valid returns a scan needs to be matched.
+    """
+
+    name = "matcher"
+    min_points = 10
+    _cache_size = 4
+
+    def prepare(self, scan: Scan):
+        """Per-scan work that does not depend on the other scan (default: none)."""
+        return scan
+
+    def prepared(self, scan: Scan):
+        """:meth:`prepare`, remembered for the last few scans (a scan matched as the current one
+        is usually the next reference)."""
+        cache = self.__dict__.setdefault("_prepared_cache", collections.OrderedDict())
+        key = id(scan)
+        hit = cache.get(key)
+        if hit is not None and hit[0] is scan:
+            cache.move_to_end(key)
+            return hit[1]
+        value = self.prepare(scan)
+        cache[key] = (scan, value)
+        while len(cache) > self._cache_size:
+            cache.popitem(last=False)
+        return value
+
+    def __getstate__(self):
+        state = self.__dict__.copy()
+        state.pop("_prepared_cache", None)
+        return state
+
+    def match(self, reference: Scan, current: Scan, prior=None) -> MatchResult:
+        """Estimate the vehicle's motion from ``reference`` to ``current``.
+
+        Parameters
+        ----------
+        reference, current : Scan
+        prior : MotionPrior or array_like (3,) or None
+            Predicted vehicle motion and search windows.
+
+        Returns
+        -------
+        MatchResult
+            Never raises for bad scans: unusable results carry their reason.
+        """
+        for label, scan in (("reference", reference), ("current", current)):
+            if not isinstance(scan, Scan):
+                return MatchResult.failure(f"{label} is not a Scan ({type(scan).__name__})")
+            if scan.n_valid < self.min_points:
+                return MatchResult.failure(
+                    f"{label} scan has {scan.n_valid} valid returns (fewer than {self.min_points})"
+                )
+        try:
+            prior = as_prior(prior)
+        except ValueError as exc:
+            return MatchResult.failure(f"invalid prior: {exc}")
+        mount_ref, mount_cur = reference.sensor_pose, current.sensor_pose
+        sensor_prior = prior
+        if prior is not None:
+            sensor_prior = dataclasses.replace(
+                prior, pose=compose(compose(inverse(mount_ref), prior.pose), mount_cur)
+            )
+        result = self.match_points(reference, current, sensor_prior)
+        if not np.all(np.isfinite(result.pose)):
+            return result
+        vehicle = compose(compose(mount_ref, result.pose), inverse(mount_cur))
+        return dataclasses.replace(result, pose=vehicle, **_axes_to_vehicle(result, mount_ref[2]))
+
+    @abc.abstractmethod
+    def match_points(
+        self, reference: Scan, current: Scan, prior: MotionPrior | None
+    ) -> MatchResult:
+        """Match in the scanners' frames: ``pose`` is ``reference_sensor_from_current_sensor``."""

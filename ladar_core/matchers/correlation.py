@@ -1,0 +1,108 @@
+"""Histograms and circular cross-correlation, the two operations histogram matching is made of."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = [
+    "circular_correlation",
+    "circular_histogram",
+    "gaussian_spectrum",
+    "parabolic_offset",
+    "soft_circular_histogram",
+    "unique_argmax",
+]
+
+
+def circular_histogram(values, period: float, bins: int, weights=None) -> np.ndarray:
+    """Histogram of ``values`` taken modulo ``period`` into ``bins`` equal bins.
+
+    Parameters
+    ----------
+    values : array_like, shape (m,)
+    period : float
+        The histogram covers ``[0, period)``; values wrap around.
+    bins : int
+    weights : array_like, shape (m,), optional
+
+    Returns
+    -------
+    numpy.ndarray, shape (bins,)
+    """
+    index = np.floor(np.mod(values, period) * (bins / period)).astype(np.intp)
+    np.minimum(index, bins - 1, out=index)
+    return np.bincount(index, weights=weights, minlength=bins).astype(float)
+
+
+def soft_circular_histogram(values, period: float, bins: int, weights=None) -> np.ndarray:
+    """Histogram modulo ``period`` with linear interpolation between bins.
+
+    Bin ``k`` is centred on ``k * period / bins``; a value between two centres splits its weight
+    between them in proportion to its closeness, so the histogram (and its correlation) moves
+    continuously with the values and a correlation peak can be located to a fraction of a bin.
+
+    Returns
+    -------
+    numpy.ndarray, shape (bins,)
+    """
+    position = np.mod(values, period) * (bins / period)
+    lower = np.floor(position)
+    frac = position - lower
+    lower = lower.astype(np.intp) % bins
+    w = np.ones_like(frac) if weights is None else np.asarray(weights, dtype=float)
+    hist = np.bincount(lower, weights=w * (1.0 - frac), minlength=bins)
+    hist += np.bincount((lower + 1) % bins, weights=w * frac, minlength=bins)
+    return hist
+
+
+def gaussian_spectrum(bins: int, sigma_bins: float) -> np.ndarray:
+    """Real FFT of a circular Gaussian kernel of ``sigma_bins`` (multiply a spectrum to smooth).
+
+    Returns
+    -------
+    numpy.ndarray, shape (bins // 2 + 1,)
+    """
+    freq = np.fft.rfftfreq(bins)
+    return np.exp(-2.0 * (np.pi * sigma_bins * freq) ** 2)
+
+
+def circular_correlation(reference, current) -> np.ndarray:
+    """``c[k] = sum_i reference[i + k] * current[i]`` (indices modulo the length), by FFT.
+
+    The maximum is at the shift ``k`` that carries ``current`` onto ``reference``: if
+    ``reference(a) = current(a - s)`` then ``argmax c = s``.
+
+    Parameters
+    ----------
+    reference, current : array_like, shape (n,)
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+    """
+    n = len(reference)
+    return np.fft.irfft(np.fft.rfft(reference) * np.conj(np.fft.rfft(current)), n)
+
+
+def unique_argmax(values) -> tuple[int, int]:
+    """Index of the maximum and how many entries share it.
+
+    Returns
+    -------
+    index : int
+        First index of the maximum.
+    count : int
+        Number of entries equal to the maximum (1 for a single maximum).
+    """
+    values = np.asarray(values)
+    top = values.max()
+    ties = np.flatnonzero(values == top)
+    return int(ties[0]), int(ties.size)
+
+
+def parabolic_offset(left: float, centre: float, right: float) -> float:
+    """Sub-bin offset in [-0.5, 0.5] of the vertex of the parabola through three samples."""
+    denom = left - 2.0 * centre + right
+    if denom >= 0:
+        return 0.0
+    return float(np.clip(0.5 * (left - right) / denom, -0.5, 0.5))

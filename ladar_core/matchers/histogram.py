@@ -1,0 +1,445 @@
+"""The improved histogram-correlation matcher (the package's default).
+
+Still the thesis's method at heart — an angle histogram correlated for the rotation, distance
+histograms along the main direction and across it correlated for the translation — with these
+changes, each a switch in :class:`HistogramConfig`:
+
+1. **Directions from local line fits** (:mod:`.features`) instead of the segment between two
+   consecutive points: the noise that made the thesis's 0.1 deg histogram flat (max bin 3 of 720)
+   averages out over a stretch of wall, and points that lie on no line get no weight.
+2. **Soft binning and smoothing**: each direction splits its weight between the two nearest bins
+   and the correlation is smoothed by a small Gaussian, so the peak moves continuously with the
+   motion and is located to a fraction of a bin (parabolic interpolation).
+3. **A search window from the prior**: the rotation is searched within ``max_rotation_deg`` of the
+   predicted turn (a gyro, or zero), so the 90 deg ambiguity of a rectangular room cannot win; the
+   translation within ``max_translation`` of the predicted one (at most a quarter of the modulo
+   window, so that features half a window apart cannot alias).
+4. **Per-axis evidence**: the translation along an axis is taken only from walls *across* that
+   axis (walls along it carry no information about it and only blur the histogram). An axis with
+   too little such wall is **degenerate** — a hallway — and keeps the prior's value.
+5. **Point-to-line refinement** (optional, on by default), seeded by the histogram result:
+   Gauss–Newton on the distances of the current points to the reference's local lines, with
+   correspondences by bearing (the reference scan's own beam order), a shrinking gate and
+   Cauchy weights. Its normal matrix gives the covariance and confirms degeneracy: a direction
+   whose information is a negligible share of the total is flagged and held at the seed.
+
+The matcher works with 180 deg scanners at 1 deg as well as 360 deg at 0.5 deg.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from ..filters import moving_average
+from ..frames import wrap_angle
+from ..scan import Scan
+from .base import Matcher, MatchResult, MotionPrior
+from .correlation import gaussian_spectrum, parabolic_offset, soft_circular_histogram
+from .features import LocalGeometry, local_geometry
+
+__all__ = ["HistogramConfig", "HistogramMatcher"]
+
+TWO_PI = 2.0 * math.pi
+
+
+@dataclasses.dataclass(frozen=True)
+class HistogramConfig:
+    """Settings of the improved histogram matcher.
+
+    Attributes
+    ----------
+    angle_bin_deg : float
+        Angle histogram bin, degrees.
+    angle_smoothing_deg : float
+        Standard deviation of the Gaussian smoothing of the angle correlation, degrees.
+    max_rotation_deg : float
+        Rotation search half-width about the prior's turn (zero without a prior), degrees.
+    distance_bin : float
+        Distance histogram bin, metres.
+    distance_smoothing : float
+        Standard deviation of the smoothing of the distance correlations, metres.
+    window : float
+        Modulo window of the distance histograms, metres.
+    max_translation : float
+        Translation search half-width per axis about the prior's, metres (capped at
+        ``window / 4``).
+    across_tolerance_deg : float
+        A point counts for an axis when its wall is within this angle of perpendicular to it.
+    min_axis_support : float
+        Least summed weight of such points in each scan for an axis not to be degenerate.
+    filter_setting : int
+        Optional moving-average filter (the thesis's), points; 0 (default) for none.
+    half_window, max_extent, min_linearity
+        Local line fits, see :func:`.features.local_geometry`.
+    refine : bool
+        Point-to-line refinement after the histogram step.
+    refine_iterations : int
+        Most Gauss–Newton iterations.
+    refine_gate : float
+        Initial correspondence gate, metres; it shrinks with the residuals to ``min_gate``.
+    min_gate : float
+        Smallest gate, metres.
+    max_normal_angle_deg : float
+        Correspondences whose local lines differ by more than this are rejected.
+    min_constraint_share : float
+        A translation direction whose information (after the rotation is marginalised) is below
+        this share of the total correspondence weight is degenerate.
+    min_inlier_share : float
+        Fewest correspondences, as a share of the current scan's line points, for a usable match.
+        With refinement the match quality is that share (the overlap of the two scans); without,
+        the distinctness of the rotation peak.
+    """
+
+    angle_bin_deg: float = 0.1
+    angle_smoothing_deg: float = 0.25
+    max_rotation_deg: float = 30.0
+    distance_bin: float = 0.01
+    distance_smoothing: float = 0.02
+    window: float = 4.0
+    max_translation: float = 1.0
+    across_tolerance_deg: float = 20.0
+    min_axis_support: float = 8.0
+    filter_setting: int = 0
+    half_window: int = 5
+    max_extent: float = 0.5
+    min_linearity: float = 0.8
+    refine: bool = True
+    refine_iterations: int = 15
+    refine_gate: float = 0.3
+    min_gate: float = 0.05
+    max_normal_angle_deg: float = 30.0
+    min_constraint_share: float = 0.01
+    min_inlier_share: float = 0.25
+
+    def __post_init__(self):
+        for name in (
+            "angle_bin_deg",
+            "distance_bin",
+            "window",
+            "max_translation",
+            "max_rotation_deg",
+            "refine_gate",
+            "min_gate",
+        ):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"Expected a positive {name}, got {value!r}")
+        if abs(360.0 / self.angle_bin_deg - round(360.0 / self.angle_bin_deg)) > 1e-6:
+            raise ValueError(f"Expected angle_bin_deg to divide 360, got {self.angle_bin_deg!r}")
+        if abs(self.window / self.distance_bin - round(self.window / self.distance_bin)) > 1e-6:
+            raise ValueError("Expected distance_bin to divide window")
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class _Prepared:
+    geometry: LocalGeometry
+    angle_spectrum: np.ndarray
+    folded: np.ndarray
+    support: float
+
+
+class HistogramMatcher(Matcher):
+    """Improved histogram correlation with prior windows, per-axis degeneracy and refinement.
+
+    Parameters
+    ----------
+    config : HistogramConfig, optional
+    **settings
+        Overrides of :class:`HistogramConfig` fields, e.g. ``refine=False``.
+    """
+
+    name = "histogram"
+
+    def __init__(self, config: HistogramConfig | None = None, **settings):
+        self.config = dataclasses.replace(config or HistogramConfig(), **settings)
+        cfg = self.config
+        self._angle_bins = round(360.0 / cfg.angle_bin_deg)
+        self._distance_bins = round(cfg.window / cfg.distance_bin)
+        self._angle_kernel = gaussian_spectrum(
+            self._angle_bins, cfg.angle_smoothing_deg / cfg.angle_bin_deg
+        )
+        self._distance_kernel = gaussian_spectrum(
+            self._distance_bins, cfg.distance_smoothing / cfg.distance_bin
+        )
+
+    def __repr__(self) -> str:
+        return f"HistogramMatcher({self.config})"
+
+    def prepare(self, scan: Scan) -> _Prepared:
+        """Local line geometry and the spectrum of the direction histogram of one scan."""
+        cfg = self.config
+        points = None
+        if cfg.filter_setting > 1:
+            points = moving_average(scan.points(), cfg.filter_setting, closed=scan.is_full_turn)
+        geometry = local_geometry(
+            scan,
+            half_window=cfg.half_window,
+            max_extent=cfg.max_extent,
+            min_linearity=cfg.min_linearity,
+            points=points,
+        )
+        hist = soft_circular_histogram(
+            geometry.direction, TWO_PI, self._angle_bins, geometry.weight
+        )
+        fold = round(self._angle_bins / 4)
+        folded = hist.reshape(4, fold).sum(axis=0)
+        return _Prepared(geometry, np.fft.rfft(hist), folded, float(geometry.weight.sum()))
+
+    def match_points(self, reference: Scan, current: Scan, prior: MotionPrior | None):
+        cfg = self.config
+        ref = self.prepared(reference)
+        cur = self.prepared(current)
+        for label, prep in (("reference", ref), ("current", cur)):
+            if prep.support < cfg.min_axis_support:
+                return MatchResult.failure(
+                    f"{label} scan has too few points on lines (weight {prep.support:.1f})"
+                )
+        prior_pose = np.zeros(3) if prior is None else prior.pose
+        rotation_window = math.radians(cfg.max_rotation_deg)
+        translation_window = min(cfg.max_translation, cfg.window / 4)
+        if prior is not None:
+            rotation_window = min(rotation_window, prior.rotation_window)
+            translation_window = min(translation_window, prior.translation_window)
+
+        psi, rotation_curve, distinctness = self._rotation(ref, cur, prior_pose[2], rotation_window)
+        if psi is None:
+            return MatchResult.failure(
+                "the direction histograms share nothing within the rotation window",
+                rotation_correlation=rotation_curve,
+            )
+        alpha = self._main_direction(ref)
+        translation, axis_info = self._translation(
+            ref, cur, psi, alpha, prior_pose[:2], translation_window
+        )
+        diagnostics = {
+            "rotation_correlation": rotation_curve,
+            "angle_bin": math.radians(cfg.angle_bin_deg),
+            "rotation_window": (prior_pose[2], rotation_window),
+            "alpha": alpha,
+            "histogram_pose": np.array([*translation, psi]),
+            **axis_info,
+        }
+        degenerate_aligned = axis_info["degenerate_aligned"]
+        pose = np.array([translation[0], translation[1], psi])
+        covariance = np.full((3, 3), np.nan)
+        if not cfg.refine:
+            flags = _flags_from_aligned(degenerate_aligned, alpha)
+            return MatchResult(
+                pose=pose,
+                usable=True,
+                quality=distinctness,
+                degenerate_x=flags[0],
+                degenerate_y=flags[1],
+                covariance=covariance,
+                diagnostics=diagnostics,
+            )
+        refined = self._refine(ref, cur, pose, prior_pose)
+        diagnostics.update(refined.pop("diagnostics"))
+        if refined["failure"]:
+            return dataclasses.replace(
+                MatchResult.failure(refined["failure"]), diagnostics=diagnostics
+            )
+        return MatchResult(
+            pose=refined["pose"],
+            usable=True,
+            quality=float(refined["inlier_share"]),
+            degenerate_x=refined["degenerate"][0],
+            degenerate_y=refined["degenerate"][1],
+            covariance=refined["covariance"],
+            diagnostics=diagnostics,
+        )
+
+    def _rotation(self, ref: _Prepared, cur: _Prepared, centre: float, half_width: float):
+        cfg = self.config
+        n = self._angle_bins
+        bin_width = TWO_PI / n
+        spectrum = ref.angle_spectrum * np.conj(cur.angle_spectrum) * self._angle_kernel
+        curve = np.fft.irfft(spectrum, n)
+        reach = min(int(half_width / bin_width), n // 2)
+        window = (round(centre / bin_width) + np.arange(-reach, reach + 1)) % n
+        values = curve[window]
+        best = int(np.argmax(values))
+        k = int(window[best])
+        if not curve[k] > 1e-9 * max(ref.support, 1.0):
+            return None, curve, 0.0
+        offset = parabolic_offset(curve[(k - 1) % n], curve[k], curve[(k + 1) % n])
+        psi = wrap_angle((k + offset) * bin_width)
+        lobe = round(math.radians(4.0 * cfg.angle_smoothing_deg + 1.0) / bin_width)
+        away = np.abs(np.arange(values.size) - best) > lobe
+        second = float(values[away].max()) if np.any(away) else 0.0
+        distinctness = float(np.clip(1.0 - max(second, 0.0) / curve[k], 0.0, 1.0))
+        return psi, curve, distinctness
+
+    def _main_direction(self, ref: _Prepared) -> float:
+        """Main wall direction alpha of the reference, radians in [-pi/4, pi/4)."""
+        folded = ref.folded
+        n = folded.size
+        spectrum = np.fft.rfft(folded) * gaussian_spectrum(
+            n, 4.0 * self.config.angle_smoothing_deg / self.config.angle_bin_deg
+        )
+        smooth = np.fft.irfft(spectrum, n)
+        k = int(np.argmax(smooth))
+        offset = parabolic_offset(smooth[(k - 1) % n], smooth[k], smooth[(k + 1) % n])
+        alpha = (k + offset) * (math.pi / 2) / n
+        return alpha - math.pi / 2 if alpha >= math.pi / 4 else alpha
+
+    def _translation(self, ref, cur, psi, alpha, prior_xy, half_width):
+        cfg = self.config
+        c, s = math.cos(psi), math.sin(psi)
+        cur_points = cur.geometry.points @ np.array([[c, s], [-s, c]])
+        cur_direction = cur.geometry.direction + psi
+        tolerance = math.cos(math.radians(90.0 - cfg.across_tolerance_deg))
+        n = self._distance_bins
+        shifts = np.arange(n) * cfg.distance_bin
+        shifts = np.where(shifts >= cfg.window / 2, shifts - cfg.window, shifts)
+        aligned = np.zeros(2)
+        info: dict = {"degenerate_aligned": [False, False]}
+        for i, axis_angle in enumerate((alpha, alpha + math.pi / 2)):
+            axis = np.array([math.cos(axis_angle), math.sin(axis_angle)])
+            expected = float(prior_xy @ axis)
+            w_ref = ref.geometry.weight * (
+                np.abs(np.sin(ref.geometry.direction - axis_angle)) >= tolerance
+            )
+            w_cur = cur.geometry.weight * (np.abs(np.sin(cur_direction - axis_angle)) >= tolerance)
+            support = min(w_ref.sum(), w_cur.sum())
+            h_ref = soft_circular_histogram(ref.geometry.points @ axis, cfg.window, n, w_ref)
+            h_cur = soft_circular_histogram(cur_points @ axis, cfg.window, n, w_cur)
+            curve = np.fft.irfft(
+                np.fft.rfft(h_ref) * np.conj(np.fft.rfft(h_cur)) * self._distance_kernel, n
+            )
+            label = "u" if i == 0 else "v"
+            info[f"{label}_histograms"] = (h_ref, h_cur)
+            info[f"{label}_correlation"] = curve
+            info[f"{label}_support"] = support
+            if support < cfg.min_axis_support:
+                info["degenerate_aligned"][i] = True
+                aligned[i] = expected
+                continue
+            deviation = np.mod(shifts - expected + cfg.window / 2, cfg.window) - cfg.window / 2
+            allowed = np.abs(deviation) <= half_width
+            k = int(np.argmax(np.where(allowed, curve, -np.inf)))
+            offset = parabolic_offset(curve[(k - 1) % n], curve[k], curve[(k + 1) % n])
+            aligned[i] = expected + deviation[k] + offset * cfg.distance_bin
+        info["aligned_translation"] = aligned
+        ca, sa = math.cos(alpha), math.sin(alpha)
+        translation = np.array(
+            [ca * aligned[0] - sa * aligned[1], sa * aligned[0] + ca * aligned[1]]
+        )
+        return translation, info
+
+    def _refine(self, ref: _Prepared, cur: _Prepared, seed: np.ndarray, prior_pose: np.ndarray):
+        cfg = self.config
+        geo_r, geo_c = ref.geometry, cur.geometry
+        usable_cur = geo_c.weight > 0
+        sx, sy = (np.ascontiguousarray(v) for v in geo_c.points[usable_cur].T)
+        snx, sny = (np.ascontiguousarray(v) for v in geo_c.normal[usable_cur].T)
+        rx, ry = (np.ascontiguousarray(v) for v in geo_r.points.T)
+        rnx, rny = (np.ascontiguousarray(v) for v in geo_r.normal.T)
+        rw = geo_r.weight
+        n_src = sx.size
+        bearings = geo_r.bearings
+        m = bearings.size
+        pose = seed.copy()
+        gate = cfg.refine_gate
+        cos_normal = math.cos(math.radians(cfg.max_normal_angle_deg))
+        history = []
+        out = {"failure": "", "diagnostics": {}}
+        converged = False
+        for _ in range(cfg.refine_iterations):
+            c, s = math.cos(pose[2]), math.sin(pose[2])
+            qx = c * sx - s * sy
+            qy = s * sx + c * sy
+            mx = qx + pose[0]
+            my = qy + pose[1]
+            bearing = np.arctan2(my, mx)
+            if geo_r.closed:
+                bearing = bearings[0] + np.mod(bearing - bearings[0], TWO_PI)
+            j = np.searchsorted(bearings, bearing)
+            lo = np.clip(j - 1, 0, m - 1)
+            hi = j % m if geo_r.closed else np.minimum(j, m - 1)
+            d_lo = (mx - rx[lo]) ** 2 + (my - ry[lo]) ** 2
+            d_hi = (mx - rx[hi]) ** 2 + (my - ry[hi]) ** 2
+            closer = d_hi < d_lo
+            match = np.where(closer, hi, lo)
+            distance2 = np.where(closer, d_hi, d_lo)
+            nx, ny = rnx[match], rny[match]
+            residual = nx * (mx - rx[match]) + ny * (my - ry[match])
+            normal_agreement = np.abs(nx * (c * snx - s * sny) + ny * (s * snx + c * sny))
+            wm = rw[match]
+            ok = (wm > 0) & (distance2 < gate * gate) & (normal_agreement >= cos_normal)
+            n_ok = int(np.count_nonzero(ok))
+            if n_ok < max(10, cfg.min_inlier_share * n_src):
+                out["failure"] = (
+                    f"point-to-line refinement found {n_ok} correspondences of {n_src} "
+                    f"line points (gate {gate:.3f} m)"
+                )
+                out["diagnostics"] = {"refine_history": np.array(history)}
+                return out
+            abs_res = np.abs(residual)
+            scale = max(1.2533 * float(abs_res[ok].mean()), 1e-4)
+            robust = np.where(ok, wm, 0.0) / (1.0 + (residual / (3.0 * scale)) ** 2)
+            k = nx * -qy + ny * qx
+            wx, wy, wk = robust * nx, robust * ny, robust * k
+            hessian = np.array(
+                [
+                    [wx @ nx, wx @ ny, wx @ k],
+                    [wy @ nx, wy @ ny, wy @ k],
+                    [wk @ nx, wk @ ny, wk @ k],
+                ]
+            )
+            gradient = np.array([wx @ residual, wy @ residual, wk @ residual])
+            total = float(robust.sum())
+            damping = 1e-6 * total * np.diag([1.0, 1.0, 0.0])
+            delta = -np.linalg.solve(hessian + damping, gradient)
+            pose = pose + delta
+            pose[2] = wrap_angle(pose[2])
+            history.append(pose.copy())
+            gate = max(cfg.min_gate, min(gate, 6.0 * scale + 0.01))
+            if math.hypot(delta[0], delta[1]) < 1e-5 and abs(delta[2]) < 1e-6:
+                converged = True
+                break
+        sigma2 = float(robust @ residual**2 / max(total, 1e-12))
+        schur = hessian[:2, :2] - np.outer(hessian[:2, 2], hessian[2, :2]) / max(
+            hessian[2, 2], 1e-12
+        )
+        eigenvalues, eigenvectors = np.linalg.eigh(schur)
+        weak = eigenvalues < cfg.min_constraint_share * total
+        degenerate = [False, False]
+        for value_is_weak, vector in zip(weak, eigenvectors.T, strict=True):
+            if value_is_weak:
+                degenerate[0] |= abs(vector[0]) >= 0.5
+                degenerate[1] |= abs(vector[1]) >= 0.5
+                # Hold the unconstrained direction at the prior, not at what noise made of it.
+                pose[:2] += vector * float(vector @ (prior_pose[:2] - pose[:2]))
+        covariance = sigma2 * np.linalg.pinv(hessian)
+        for axis, flag in enumerate(degenerate):
+            if flag:
+                covariance[axis, :] = np.inf
+                covariance[:, axis] = np.inf
+        out.update(
+            pose=pose,
+            covariance=covariance,
+            degenerate=degenerate,
+            inlier_share=n_ok / max(n_src, 1),
+            diagnostics={
+                "refine_history": np.array(history),
+                "refine_converged": converged,
+                "refine_inliers": n_ok,
+                "refine_sigma": math.sqrt(sigma2),
+                "information_eigenvalues": eigenvalues / max(total, 1e-12),
+            },
+        )
+        return out
+
+
+def _flags_from_aligned(degenerate_aligned, alpha: float) -> tuple[bool, bool]:
+    """Per-axis flags of the scan frame from flags along the main direction and across it."""
+    flags = [False, False]
+    for flag, axis_angle in zip(degenerate_aligned, (alpha, alpha + math.pi / 2), strict=True):
+        if flag:
+            flags[0] |= abs(math.cos(axis_angle)) >= 0.5
+            flags[1] |= abs(math.sin(axis_angle)) >= 0.5
+    return flags[0], flags[1]

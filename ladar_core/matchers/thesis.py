@@ -1,0 +1,193 @@
+"""The thesis's histogram correlation, exactly as section 3.3 writes it.
+
+The ten steps, on two scans (reference 1, current 2):
+
+1. angle histograms of both scans — the angle of the segment between consecutive points,
+   in 0.1 deg bins over 360 deg (3600 bins);
+2. circular cross-correlation of the two histograms; its maximum is the rotation theta;
+3. the main direction alpha: the highest bin of scan 1's angle histogram folded into a 90 deg
+   window (perpendicular walls fall together), mapped to [-45, 45) deg;
+4. rotate scan 1 by -alpha (its main direction onto the x axis);
+5. rotate scan 2 by theta - alpha (onto scan 1, then onto the axis);
+6. histogram of the x coordinates, modulo a 4 m window, in 1 cm bins;
+7. circular correlation for the x translation (within +-2 m);
+8. the same for y;
+9. correlation for y;
+10. the translation turned back by alpha into scan 1's frame (and by the heading into the
+    navigation frame, which :mod:`ladar_core.odometry` does with eq 3.6).
+
+A correlation whose maximum is not unique is an unusable match (section 3.3: "it does not
+always determine a single value for the maximum correlation. When this occurs the result is not
+appropriate to include as an update"). The moving-average smoothing filter of section 3.3.3 is
+applied to both scans first (setting 0: none). Every setting is a parameter with the thesis's value
+as its default; the result is quantized to the bins, as the thesis's was. The prior is not used:
+the thesis had none.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from ..filters import moving_average
+from ..frames import rotation_2d, wrap_angle
+from ..scan import Scan
+from .base import Matcher, MatchResult, MotionPrior
+from .correlation import circular_correlation, circular_histogram, unique_argmax
+
+__all__ = ["ThesisConfig", "ThesisHistogramMatcher", "segment_angles"]
+
+
+@dataclasses.dataclass(frozen=True)
+class ThesisConfig:
+    """Settings of the thesis's algorithm (defaults: the thesis's values).
+
+    Attributes
+    ----------
+    angle_bin_deg : float
+        Angle histogram bin, degrees (0.1).
+    fold_deg : float
+        Window the angle histogram is folded into for the main direction, degrees (90).
+    distance_bin : float
+        Distance histogram bin, metres (0.01).
+    window : float
+        Modulo window of the distance histograms, metres (4); translations up to half of it are
+        found.
+    filter_setting : int
+        Moving-average filter length in points, 0–20 (0: none; chapter 4 uses 10 and 15).
+    """
+
+    angle_bin_deg: float = 0.1
+    fold_deg: float = 90.0
+    distance_bin: float = 0.01
+    window: float = 4.0
+    filter_setting: int = 0
+
+    def __post_init__(self):
+        n_angle = 360.0 / self.angle_bin_deg
+        n_fold = self.fold_deg / self.angle_bin_deg
+        n_dist = self.window / self.distance_bin
+        for label, n in (
+            ("360 / angle_bin_deg", n_angle),
+            ("fold_deg / angle_bin_deg", n_fold),
+            ("window / distance_bin", n_dist),
+        ):
+            if not (n >= 2 and abs(n - round(n)) < 1e-6):
+                raise ValueError(f"Expected {label} to be a whole number >= 2, got {n!r}")
+        if abs(360.0 / self.fold_deg - round(360.0 / self.fold_deg)) > 1e-9:
+            raise ValueError(f"Expected fold_deg to divide 360, got {self.fold_deg!r}")
+        if not 0 <= self.filter_setting <= 1000:
+            raise ValueError(f"Expected a filter setting in [0, 1000], got {self.filter_setting!r}")
+
+    @property
+    def angle_bins(self) -> int:
+        return round(360.0 / self.angle_bin_deg)
+
+    @property
+    def distance_bins(self) -> int:
+        return round(self.window / self.distance_bin)
+
+
+def segment_angles(points: np.ndarray, *, closed: bool) -> np.ndarray:
+    """Direction of the segment from each point to the next (Fig 3.8), radians in [0, 2 pi).
+
+    Parameters
+    ----------
+    points : numpy.ndarray, shape (m, 2)
+        Points in scan order.
+    closed : bool
+        Include the segment from the last point back to the first (a full revolution).
+
+    Returns
+    -------
+    numpy.ndarray, shape (m,) if closed else (m - 1,)
+    """
+    nxt = np.roll(points, -1, axis=0) if closed else points[1:]
+    d = nxt - points[: len(nxt)]
+    return np.mod(np.arctan2(d[:, 1], d[:, 0]), 2.0 * math.pi)
+
+
+def _closes_turn(scan: Scan) -> bool:
+    return scan.is_full_turn
+
+
+class ThesisHistogramMatcher(Matcher):
+    """Histogram correlation as written in the thesis (section 3.3).
+
+    Parameters
+    ----------
+    config : ThesisConfig, optional
+    **settings
+        Overrides of :class:`ThesisConfig` fields, e.g. ``filter_setting=15``.
+    """
+
+    name = "thesis"
+
+    def __init__(self, config: ThesisConfig | None = None, **settings):
+        self.config = dataclasses.replace(config or ThesisConfig(), **settings)
+
+    def __repr__(self) -> str:
+        return f"ThesisHistogramMatcher({self.config})"
+
+    def prepare(self, scan: Scan) -> tuple[np.ndarray, np.ndarray]:
+        """Filtered points and their angle histogram."""
+        closed = _closes_turn(scan)
+        pts = moving_average(scan.points(), self.config.filter_setting, closed=closed)
+        angles = segment_angles(pts, closed=closed)
+        return pts, circular_histogram(angles, 2.0 * math.pi, self.config.angle_bins)
+
+    def match_points(self, reference: Scan, current: Scan, prior: MotionPrior | None):
+        cfg = self.config
+        p1, h1 = self.prepared(reference)
+        p2, h2 = self.prepared(current)
+        # Integer counts correlate to integers; rounding makes ties exact.
+        rotation_curve = np.rint(circular_correlation(h1, h2))
+        k, ties = unique_argmax(rotation_curve)
+        diagnostics = {
+            "angle_histograms": (h1, h2),
+            "rotation_correlation": rotation_curve,
+            "angle_bin": math.radians(cfg.angle_bin_deg),
+        }
+        if ties > 1:
+            return MatchResult.failure(
+                f"the angle correlation has {ties} equal maxima", **diagnostics
+            )
+        theta = wrap_angle(k * math.radians(cfg.angle_bin_deg))
+        n_fold = round(cfg.fold_deg / cfg.angle_bin_deg)
+        folded = h1.reshape(-1, n_fold).sum(axis=0)
+        alpha_bin, _ = unique_argmax(folded)
+        alpha = math.radians((alpha_bin + 0.5) * cfg.angle_bin_deg)
+        if alpha >= math.radians(cfg.fold_deg / 2):
+            alpha -= math.radians(cfg.fold_deg)
+        q1 = p1 @ rotation_2d(-alpha).T
+        q2 = p2 @ rotation_2d(theta - alpha).T
+        diagnostics.update(
+            theta=theta, folded_histogram=folded, alpha=alpha, aligned_points=(q1, q2)
+        )
+        shifts = []
+        for axis, label in ((0, "x"), (1, "y")):
+            hr = circular_histogram(q1[:, axis], cfg.window, cfg.distance_bins)
+            hc = circular_histogram(q2[:, axis], cfg.window, cfg.distance_bins)
+            curve = np.rint(circular_correlation(hr, hc))
+            kd, ties = unique_argmax(curve)
+            diagnostics[f"{label}_histograms"] = (hr, hc)
+            diagnostics[f"{label}_correlation"] = curve
+            if ties > 1:
+                return MatchResult.failure(
+                    f"the {label} correlation has {ties} equal maxima", **diagnostics
+                )
+            shift = kd * cfg.distance_bin
+            shifts.append(shift - cfg.window if shift >= cfg.window / 2 else shift)
+        aligned_translation = np.array(shifts)
+        translation = rotation_2d(alpha) @ aligned_translation
+        diagnostics["aligned_translation"] = aligned_translation
+        second = np.partition(rotation_curve, -2)[-2]
+        quality = float(1.0 - second / rotation_curve[k]) if rotation_curve[k] > 0 else 0.0
+        return MatchResult(
+            pose=np.array([translation[0], translation[1], theta]),
+            usable=True,
+            quality=quality,
+            diagnostics=diagnostics,
+        )

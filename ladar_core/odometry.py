@@ -1,0 +1,310 @@
+"""Laser odometry: a matcher run over a sequence of scans, the motions integrated into poses.
+
+The thesis matches each scan with the one before and adds up the motions (section 3.3.5,
+eq 3.6: each body-frame translation is turned into the navigation frame by the current heading).
+:func:`run_odometry` does that, and by default also
+
+* chooses the update rate by stride or by time stamps (10 / 5 / 1 Hz in the thesis; when a scan
+  is missing, the next available one is used);
+* predicts each motion from the last one (constant velocity) and hands it to the matcher as the
+  centre of its search windows;
+* holds a *keyframe*: the reference scan stays while matches against it are good, since scans
+  metres apart still match (the thesis's remark on Weiss et al.), which stops small errors from
+  adding up scan after scan; a new keyframe is taken when the motion since the keyframe grows
+  past a threshold or the match weakens;
+* compensates the in-scan motion of spinning scanners (:func:`ladar_core.deskew.deskew`) with
+  each scan's own velocity, estimated by a previous pass over the sequence;
+* skips unusable matches and counts them with their reasons: the scan gets the predicted pose and
+  never becomes a reference (the thesis: "the result is not appropriate to include as an update").
+"""
+
+from __future__ import annotations
+
+import collections
+import dataclasses
+import math
+import re
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from .deskew import deskew
+from .frames import compose, relative, wrap_angle
+from .matchers.base import Matcher, MatchResult, MotionPrior
+from .scan import Scan
+
+__all__ = ["OdometryConfig", "OdometryResult", "run_odometry", "select_scans"]
+
+
+@dataclasses.dataclass(frozen=True)
+class OdometryConfig:
+    """How :func:`run_odometry` walks the sequence.
+
+    Attributes
+    ----------
+    stride : int, optional
+        Use every ``stride``-th scan.
+    rate : float, optional
+        Use scans at this rate (Hz) chosen by their time stamps (exclusive with ``stride``).
+    keyframes : bool
+        Hold the reference scan while matches against it are good (False: always match against
+        the previous scan, as the thesis).
+    keyframe_translation : float
+        Motion since the keyframe (metres) that starts a new keyframe.
+    keyframe_rotation_deg : float
+        Turn since the keyframe (degrees) that starts a new keyframe.
+    keyframe_quality : float
+        A match quality below this starts a new keyframe.
+    predict : bool
+        Centre the matcher's search on a constant-velocity prediction (False: on zero motion).
+    rotation_window_deg : float, optional
+        Rotation search half-width handed to the matcher with the prior (a maximum turn between
+        two matched scans); None leaves the matcher's own setting.
+    deskew_passes : int
+        Compensate in-scan motion in this many further passes over the whole sequence: after a
+        first pass on the scans as they are, each pass compensates every scan with the velocity of
+        its own acquisition (the step from it to the next scan, as the previous pass estimated
+        it) and matches again. Each pass costs one more matching of the sequence; 0 disables it.
+        Causal compensation (with the previous step's velocity) is not offered: it feeds its own
+        errors back and oscillates. Scans with ``scan_period = 0`` (CARMEN logs do not record it)
+        need none and get one pass.
+    """
+
+    stride: int | None = None
+    rate: float | None = None
+    keyframes: bool = True
+    keyframe_translation: float = 0.3
+    keyframe_rotation_deg: float = 10.0
+    keyframe_quality: float = 0.3
+    predict: bool = True
+    rotation_window_deg: float | None = None
+    deskew_passes: int = 1
+
+    def __post_init__(self):
+        if self.stride is not None and self.rate is not None:
+            raise ValueError("Expected either a stride or a rate, not both")
+        if self.stride is not None and self.stride < 1:
+            raise ValueError(f"Expected a stride >= 1, got {self.stride!r}")
+        if self.rate is not None and not (math.isfinite(self.rate) and self.rate > 0):
+            raise ValueError(f"Expected a positive rate in Hz, got {self.rate!r}")
+        if not 0 <= self.deskew_passes <= 5:
+            raise ValueError(f"Expected deskew_passes in 0-5, got {self.deskew_passes!r}")
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class OdometryResult:
+    """Poses estimated for the scans used.
+
+    Attributes
+    ----------
+    indices : numpy.ndarray, shape (K,)
+        Indices of the scans used, in the input sequence.
+    times : numpy.ndarray, shape (K,)
+        Their time stamps, seconds.
+    poses : numpy.ndarray, shape (K, 3)
+        Vehicle poses ``(x, y, psi)`` relative to the first scan used (the identity).
+    usable : numpy.ndarray, shape (K,)
+        Whether each scan's pose came from a usable match (the first scan: True).
+    keyframe : numpy.ndarray, shape (K,)
+        Whether each scan became a reference.
+    results : tuple of MatchResult or None
+        The match behind each pose (None for the first scan).
+    reasons : collections.Counter
+        Why matches were unusable, with counts.
+    """
+
+    indices: np.ndarray
+    times: np.ndarray
+    poses: np.ndarray
+    usable: np.ndarray
+    keyframe: np.ndarray
+    results: tuple
+    reasons: collections.Counter
+
+    @property
+    def n_unusable(self) -> int:
+        """Number of scans whose match was unusable."""
+        return int(np.count_nonzero(~self.usable))
+
+    @property
+    def n_degenerate(self) -> int:
+        """Number of usable matches flagged degenerate along an axis."""
+        return sum(1 for r in self.results if r is not None and r.usable and r.degenerate)
+
+    def poses_at_all_scans(self, n_scans: int) -> np.ndarray:
+        """A pose for every scan of the input sequence, shape (n_scans, 3).
+
+        Scans between two used scans get poses interpolated by index (heading along the shorter
+        turn); scans after the last used one keep its pose.
+        """
+        heading = np.unwrap(self.poses[:, 2])
+        every = np.arange(n_scans)
+        out = np.empty((n_scans, 3))
+        out[:, 0] = np.interp(every, self.indices, self.poses[:, 0])
+        out[:, 1] = np.interp(every, self.indices, self.poses[:, 1])
+        out[:, 2] = wrap_angle(np.interp(every, self.indices, heading))
+        return out
+
+
+def select_scans(times, *, stride: int | None = None, rate: float | None = None) -> np.ndarray:
+    """Indices of the scans used at a stride or a rate.
+
+    With a rate, a scan is used when at least ``1 / rate`` seconds (less a tenth of the median
+    interval between scans, for jitter) have passed since the last used one; a missing scan means
+    the next available one is used. Time stamps stepping backwards (real logs have them) never
+    count as time passing.
+
+    Parameters
+    ----------
+    times : array_like, shape (N,)
+        Scan time stamps, seconds, in file order.
+
+    Returns
+    -------
+    numpy.ndarray, shape (K,)
+    """
+    times = np.asarray(times, dtype=float)
+    n = times.size
+    if n == 0:
+        return np.zeros(0, dtype=int)
+    if rate is None:
+        return np.arange(0, n, stride or 1)
+    period = 1.0 / rate
+    steps = np.diff(times)
+    slack = 0.1 * float(np.median(steps[steps > 0])) if np.any(steps > 0) else 0.0
+    clock = np.maximum.accumulate(times)
+    chosen = [0]
+    last = clock[0]
+    while True:
+        nxt = int(np.searchsorted(clock, last + period - slack, side="left"))
+        if nxt >= n:
+            break
+        nxt = max(nxt, chosen[-1] + 1)
+        chosen.append(nxt)
+        last = clock[nxt]
+    return np.array(chosen)
+
+
+def _reason_kind(reason: str) -> str:
+    """A reason without its numbers, so that like failures are counted together."""
+    return re.sub(r"\s*\([^)]*\)", "", re.sub(r"-?\d+(\.\d+)?", "N", reason)).strip()
+
+
+def run_odometry(
+    scans: Sequence[Scan],
+    matcher: Matcher,
+    config: OdometryConfig | None = None,
+    *,
+    progress: Callable[[int], None] | None = None,
+) -> OdometryResult:
+    """Estimate poses along a sequence of scans.
+
+    Parameters
+    ----------
+    scans : sequence of Scan
+        In the order they were taken (a log's file order).
+    matcher : Matcher
+    config : OdometryConfig, optional
+    progress : callable, optional
+        Called with the number of scans done after each one (for a progress bar).
+
+    Returns
+    -------
+    OdometryResult
+
+    Raises
+    ------
+    ValueError
+        If there are no scans.
+    """
+    config = config or OdometryConfig()
+    if len(scans) == 0:
+        raise ValueError("Expected at least one scan")
+    times = np.array([s.time for s in scans])
+    indices = select_scans(times, stride=config.stride, rate=config.rate)
+    result = _single_pass(scans, indices, times, matcher, config, None, progress)
+    if not any(scans[i].scan_period > 0 for i in indices):
+        return result
+    for _ in range(config.deskew_passes):
+        result = _single_pass(scans, indices, times, matcher, config, _own_velocities(result), None)
+    return result
+
+
+def _own_velocities(result: OdometryResult) -> np.ndarray:
+    """Each used scan's velocity during its own acquisition: the step to the next used scan over
+    the time between them (the last scan keeps the one before), shape (K, 3)."""
+    own = np.zeros((result.indices.size, 3))
+    if result.indices.size > 1:
+        dts = np.diff(result.times)
+        typical = float(np.median(dts[dts > 0])) if np.any(dts > 0) else 1.0
+        dts = np.where(dts > 0, dts, typical)
+        own[:-1] = relative(result.poses[:-1], result.poses[1:]) / dts[:, None]
+        own[-1] = own[-2]
+    return own
+
+
+def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress):
+    """One walk over the scans, each compensated with ``scan_velocity`` (K, 3) if given."""
+    poses = np.zeros((indices.size, 3))
+    usable = np.ones(indices.size, dtype=bool)
+    keyframe = np.zeros(indices.size, dtype=bool)
+    keyframe[0] = True
+    results: list[MatchResult | None] = [None]
+    reasons: collections.Counter = collections.Counter()
+
+    def prepared(k: int) -> Scan:
+        raw = scans[indices[k]]
+        return raw if scan_velocity is None else deskew(raw, scan_velocity[k])
+
+    key_scan, key_pose = prepared(0), poses[0]
+    previous_scan = key_scan
+    last_step = np.zeros(3)
+    rotation_window = (
+        math.pi if config.rotation_window_deg is None else math.radians(config.rotation_window_deg)
+    )
+    if progress is not None:
+        progress(1)
+    for k in range(1, indices.size):
+        scan = prepared(k)
+        predicted = compose(poses[k - 1], last_step if config.predict else np.zeros(3))
+        prior = MotionPrior(pose=relative(key_pose, predicted), rotation_window=rotation_window)
+        result = matcher.match(key_scan, scan, prior)
+        if not result.usable and config.keyframes and key_scan is not previous_scan:
+            step_prior = MotionPrior(
+                pose=relative(poses[k - 1], predicted), rotation_window=rotation_window
+            )
+            fallback = matcher.match(previous_scan, scan, step_prior)
+            if fallback.usable and usable[k - 1]:
+                key_scan, key_pose = previous_scan, poses[k - 1]
+                keyframe[k - 1] = True
+                result = fallback
+        results.append(result)
+        if result.usable:
+            poses[k] = compose(key_pose, result.pose)
+            motion = result.pose
+            renew = (
+                not config.keyframes
+                or math.hypot(motion[0], motion[1]) > config.keyframe_translation
+                or abs(motion[2]) > math.radians(config.keyframe_rotation_deg)
+                or result.quality < config.keyframe_quality
+            )
+            if renew:
+                key_scan, key_pose = scan, poses[k]
+                keyframe[k] = True
+        else:
+            poses[k] = predicted
+            usable[k] = False
+            reasons[_reason_kind(result.reason)] += 1
+        last_step = relative(poses[k - 1], poses[k])
+        previous_scan = scan
+        if progress is not None:
+            progress(k + 1)
+    return OdometryResult(
+        indices=indices,
+        times=times[indices],
+        poses=poses,
+        usable=usable,
+        keyframe=keyframe,
+        results=tuple(results),
+        reasons=reasons,
+    )
