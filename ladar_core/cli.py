@@ -5,6 +5,8 @@
     ladar simulate --scene NAME|FILE.json --trajectory NAME|FILE.csv [--sensor NAME]
                    [--noise SIGMA_M] [--rate HZ] [--mode 2d] [--seed N] -o OUT.clf
                    [--truth OUT.tum]
+    ladar odometry IN.clf[.bz2] -o OUT.tum [--method NAME] [--rate HZ] [--filter N]
+                   [--fov-deg DEG]
 
 Errors (a missing or malformed file, a bad argument) print one line naming the problem to
 stderr and exit with status 2; stdout carries nothing but what a command is asked to print.
@@ -15,12 +17,22 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
 
 from . import __version__
-from .io import FileFormatError, read_scene, read_trajectory_csv, write_carmen, write_tum
+from .io import (
+    FileFormatError,
+    read_carmen,
+    read_scene,
+    read_trajectory_csv,
+    write_carmen,
+    write_tum,
+)
+from .matchers import MATCHERS, make_matcher
+from .odometry import OdometryConfig, run_odometry
 from .scene import BUILTIN_SCENES, builtin_scene
 from .sensors import SENSORS, get_sensor
 from .simulate import simulate_run
@@ -114,6 +126,56 @@ def _cmd_simulate(args) -> int:
     return 0
 
 
+def _say(message: str) -> None:
+    print(f"ladar: {message}", file=sys.stderr)
+
+
+def _cmd_odometry(args) -> int:
+    log = read_carmen(args.log, strict=False, fov_deg=args.fov_deg)
+    if log.skipped:
+        first = "; ".join(f"line {s.line}: {s.reason}" for s in log.skipped[:3])
+        _say(f"{args.log}: skipped {len(log.skipped)} bad line(s) ({first})")
+    reversals = len(log.scans.time_reversals)
+    if reversals:
+        _say(
+            f"{args.log}: {reversals} scan(s) stamped earlier than the scan before them; "
+            "they are processed in file order and written with their own stamps"
+        )
+    settings = {}
+    if args.filter is not None:
+        settings["filter_setting"] = args.filter
+    matcher = make_matcher(args.method, **settings)
+    thesis = args.method == "thesis"
+    config = OdometryConfig(
+        rate=args.rate, keyframes=not thesis, predict=not thesis, deskew_passes=0 if thesis else 1
+    )
+    from tqdm import tqdm
+
+    started = time.perf_counter()
+    with tqdm(
+        total=len(log.scans),
+        unit="scan",
+        file=sys.stderr,
+        desc=args.method,
+        mininterval=0.5,
+        leave=False,
+    ) as bar:
+        result = run_odometry(
+            log.scans, matcher, config, progress=lambda done: bar.update(done - bar.n)
+        )
+    elapsed = time.perf_counter() - started
+    poses = result.poses_at_all_scans(len(log.scans))
+    write_tum(args.output, log.times, poses)
+    reasons = ", ".join(f"{n} x {why}" for why, n in result.reasons.most_common(3))
+    _say(
+        f"{len(log.scans)} scans, {len(result.indices)} matched with {args.method} in "
+        f"{elapsed:.1f} s ({len(result.indices) / max(elapsed, 1e-9):.0f} scans/s); "
+        f"{result.n_unusable} unusable{f' ({reasons})' if reasons else ''}, "
+        f"{result.n_degenerate} degenerate; wrote {args.output}"
+    )
+    return 0
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="ladar",
@@ -196,6 +258,53 @@ def _parser() -> argparse.ArgumentParser:
         help="also write the true vehicle poses at the scan times as TUM",
     )
     sim.set_defaults(run=_cmd_simulate)
+
+    odo = commands.add_parser(
+        "odometry",
+        help="estimate poses along a laser log by scan matching",
+        description=(
+            "Match the scans of a CARMEN log (FLASER or ROBOTLASER1) and write one TUM pose per "
+            "input scan, in input order, the first being the identity. The log's wheel odometry "
+            "is not used. Bad lines are skipped and counted."
+        ),
+    )
+    odo.add_argument("log", type=Path, metavar="IN.clf[.bz2]", help="CARMEN log")
+    odo.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        type=Path,
+        metavar="OUT.tum",
+        help="TUM trajectory to write",
+    )
+    odo.add_argument(
+        "--method",
+        choices=MATCHERS,
+        default="histogram",
+        help="matcher (default: histogram, the improved histogram correlation)",
+    )
+    odo.add_argument(
+        "--rate",
+        type=_positive,
+        default=None,
+        metavar="HZ",
+        help="match scans at this rate, chosen by their time stamps (default: all)",
+    )
+    odo.add_argument(
+        "--filter",
+        type=int,
+        default=None,
+        metavar="N",
+        help="moving-average filter setting in points (histogram matchers)",
+    )
+    odo.add_argument(
+        "--fov-deg",
+        type=_positive,
+        default=None,
+        metavar="DEG",
+        help="field of view of FLASER scans (default 180)",
+    )
+    odo.set_defaults(run=_cmd_odometry)
     return parser
 
 

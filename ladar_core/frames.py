@@ -25,6 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = [
+    "beam_end_points_nav",
     "check_attitudes",
     "check_poses",
     "compose",
@@ -84,7 +85,7 @@ def check_poses(poses, name="pose"):
 
 
 def rotation_2d(psi):
-    """Rotation matrices for headings ``psi``.
+    """Rotation matrices for headings ``psi``: the 2D DCM of the thesis's eq 3.6.
 
     Parameters
     ----------
@@ -220,3 +221,41 @@ def nav_from_body_dcm(roll, pitch, yaw):
         [-st, ct * sf, ct * cf],
     ]
     return np.stack([np.stack(r, axis=-1) for r in rows], axis=-2)
+
+
+def beam_end_points_nav(positions, attitudes, body_points) -> np.ndarray:
+    """Body-frame points in the navigation frame (thesis eq 3.5).
+
+    ``X_n = C_nav_body(roll, pitch, yaw) @ X_b1 + X_b0``: the DCM of eq 3.4 at the vehicle's
+    attitude applied to the point ``X_b1`` (a beam's end point, or the scanner's mounting
+    point) in the body frame, plus the body origin ``X_b0`` in the navigation frame.
+
+    Parameters
+    ----------
+    positions : array_like, shape (..., 3)
+        Body origins ``X_b0`` in metres, navigation frame (East, North, Up).
+    attitudes : array_like, shape (..., 3)
+        ``(roll, pitch, yaw)`` in radians.
+    body_points : array_like, shape (..., 3)
+        Points ``X_b1`` in metres, body frame (x forward, y left, z up).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+        Metres, navigation frame; the three inputs broadcast together.
+
+    Raises
+    ------
+    ValueError
+        If a last axis is not of length 3 or any value is not finite.
+    """
+    origin = np.asarray(positions, dtype=float)
+    point = np.asarray(body_points, dtype=float)
+    for name, arr in (("positions", origin), ("body_points", point)):
+        if arr.ndim == 0 or arr.shape[-1] != 3:
+            raise ValueError(f"Expected {name} with shape (..., 3) as (x, y, z), got {arr.shape}")
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"Expected finite {name}, got non-finite values")
+    att = check_attitudes(attitudes, "attitudes")
+    dcm = nav_from_body_dcm(att[..., 0], att[..., 1], att[..., 2])
+    return np.einsum("...ij,...j->...i", dcm, point) + origin

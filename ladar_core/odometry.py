@@ -14,8 +14,10 @@ eq 3.6: each body-frame translation is turned into the navigation frame by the c
   past a threshold or the match weakens;
 * compensates the in-scan motion of spinning scanners (:func:`ladar_core.deskew.deskew`) with
   each scan's own velocity, estimated by a previous pass over the sequence;
-* skips unusable matches and counts them with their reasons: the scan gets the predicted pose and
-  never becomes a reference (the thesis: "the result is not appropriate to include as an update").
+* skips unusable matches and counts them with their reasons: the scan gets the predicted pose
+  (the thesis: "the result is not appropriate to include as an update"); when a match against the
+  keyframe fails, the previous scan is tried instead and, if that works, becomes the keyframe, so
+  that a run of failures cannot leave the keyframe behind for good.
 """
 
 from __future__ import annotations
@@ -274,7 +276,7 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
                 pose=relative(poses[k - 1], predicted), rotation_window=rotation_window
             )
             fallback = matcher.match(previous_scan, scan, step_prior)
-            if fallback.usable and usable[k - 1]:
+            if fallback.usable:
                 key_scan, key_pose = previous_scan, poses[k - 1]
                 keyframe[k - 1] = True
                 result = fallback

@@ -1,4 +1,4 @@
-"""Simulated 2D laser scans: a sensor moving along a trajectory through a scene.
+"""Simulated laser scans: a sensor moving along a trajectory through a 2D or a 3D scene.
 
 Each beam is cast from the pose the vehicle has at that beam's own time (in-scan motion), from
 the scanner's mounting point (lever arm) and with the scanner's yaw offset. Then, in the order a
@@ -6,6 +6,11 @@ real scanner degrades a return (thesis section 3.2): Gaussian range noise is add
 rounded to the sensor's range resolution, beams that hit nothing within the maximum range or
 fall below the minimum range report "no return" (``inf``), and random dropouts, if asked for,
 also report "no return".
+
+:func:`simulate_run_3d` does the same for a flying vehicle in a
+:class:`~ladar_core.scene3d.Scene3D`: each beam leaves the scanner in the body x-y plane tilted by
+the vehicle's roll and pitch at that beam's time (eqs 3.4 and 3.5), so that the same wall looks
+farther (eq 3.7) and steep beams reach the floor or the ceiling.
 """
 
 from __future__ import annotations
@@ -15,14 +20,24 @@ import math
 
 import numpy as np
 
-from .frames import check_poses
+from .frames import check_poses, nav_from_body_dcm
 from .raycast import cast_rays
+from .raycast3d import _directions_from_dcm, cast_rays_3d
 from .scan import Scan, ScanSequence
 from .scene import Scene2D
+from .scene3d import Scene3D
 from .sensors import SensorModel
-from .trajectory import Trajectory2D
+from .trajectory import Trajectory2D, Trajectory3D
 
-__all__ = ["SimulatedRun", "apply_range_errors", "scan_times", "simulate_run", "simulate_scan"]
+__all__ = [
+    "SimulatedRun",
+    "SimulatedRun3D",
+    "apply_range_errors",
+    "scan_times",
+    "simulate_run",
+    "simulate_run_3d",
+    "simulate_scan",
+]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -39,6 +54,22 @@ class SimulatedRun:
 
     scans: ScanSequence
     truth: Trajectory2D
+
+
+@dataclasses.dataclass(frozen=True)
+class SimulatedRun3D:
+    """The output of :func:`simulate_run_3d`.
+
+    Attributes
+    ----------
+    scans : ScanSequence
+        The simulated scans (ranges along the tilted beams, angles in the sensor frame).
+    truth : Trajectory3D
+        The vehicle's true position and attitude at each scan's time stamp (its first beam).
+    """
+
+    scans: ScanSequence
+    truth: Trajectory3D
 
 
 def _check_rng(rng, noise_sigma: float, dropout: float):
@@ -247,3 +278,107 @@ def simulate_scan(
         true_ranges, sensor, noise_sigma=noise_sigma, dropout=dropout, rng=rng
     )
     return Scan.from_sensor(sensor, ranges, time=time, sensor_pose=mount)
+
+
+def _check_inside(scene: Scene3D, name: str, times: np.ndarray, points: np.ndarray, what: str):
+    """Raise naming the first time at which ``points`` (..., 3) leave the scene's bounds."""
+    xmin, ymin, zmin, xmax, ymax, zmax = scene.bounds()
+    x, y, z = points[..., 0], points[..., 1], points[..., 2]
+    outside = (x < xmin) | (x > xmax) | (y < ymin) | (y > ymax) | (z < zmin) | (z > zmax)
+    if not np.any(outside):
+        return
+    first = np.unravel_index(np.argmin(np.where(outside, times, np.inf)), outside.shape)
+    px, py, pz = points[first]
+    if pz < zmin:
+        where = f"below the floor (z = {pz:.3f} m < {zmin:g} m)"
+    elif pz > zmax:
+        where = f"above the ceiling (z = {pz:.3f} m > {zmax:g} m)"
+    else:
+        where = (
+            f"outside the scene's bounds (x, y) = ({px:.3f}, {py:.3f}) m, not in "
+            f"[{xmin:g}, {xmax:g}] x [{ymin:g}, {ymax:g}] m"
+        )
+    raise ValueError(
+        f"trajectory {name!r} leaves scene {scene.name!r} at t = {times[first]:.6f} s: "
+        f"{what} {where}"
+    )
+
+
+def simulate_run_3d(
+    scene: Scene3D,
+    trajectory: Trajectory3D,
+    sensor: SensorModel,
+    *,
+    rate: float | None = None,
+    noise_sigma: float | None = None,
+    dropout: float = 0.0,
+    rng: np.random.Generator | None = None,
+    sensor_pose=(0.0, 0.0, 0.0),
+    in_scan_motion: bool = True,
+) -> SimulatedRun3D:
+    """Simulate the scans a flying vehicle takes along a 3D trajectory.
+
+    Each beam is cast at its own time (in-scan motion) from the scanner's position, the body
+    origin plus the lever arm ``(x, y, 0)`` turned by the attitude (eq 3.5), along its
+    direction in the body x-y plane turned by the attitude (eq 3.4); position and attitude are
+    interpolated from the trajectory. Range errors are then applied as in
+    :func:`simulate_run`. With zero roll and pitch the result equals :func:`simulate_run` on
+    the planar trajectory and the 2D layout the scene was extruded from.
+
+    Parameters
+    ----------
+    scene : Scene3D
+    trajectory : Trajectory3D
+        Vehicle positions and attitudes over time.
+    sensor : SensorModel
+    rate, noise_sigma, dropout, rng, in_scan_motion
+        As in :func:`simulate_run`.
+    sensor_pose : array_like, shape (3,)
+        Scanner pose in the body frame ``(x, y, psi)``: lever arm in metres (in the body x-y
+        plane, z = 0), yaw offset in radians.
+
+    Returns
+    -------
+    SimulatedRun3D
+
+    Raises
+    ------
+    ValueError
+        When the trajectory or the scanner leaves the scene's bounds (its horizontal bounding
+        box, below the floor or above the ceiling), naming the first time it does; on a
+        trajectory shorter than one scan; or on bad noise settings.
+    """
+    noise_sigma = sensor.range_sigma if noise_sigma is None else float(noise_sigma)
+    _check_rng(rng, noise_sigma, dropout)
+    mount = check_poses(sensor_pose, "sensor_pose")
+    if mount.shape != (3,):
+        raise ValueError(f"Expected sensor_pose with shape (3,), got {mount.shape}")
+    _check_inside(scene, trajectory.name, trajectory.times, trajectory.positions, "the vehicle is")
+    starts = scan_times(trajectory, sensor, rate)
+    angles = sensor.beam_angles()
+    offsets = sensor.beam_time_offsets() if in_scan_motion else np.zeros(angles.size)
+    times = starts[:, None] + offsets[None, :]
+    positions, attitudes = trajectory.interpolate(times)  # (N, n, 3) each
+    dcm = nav_from_body_dcm(attitudes[..., 0], attitudes[..., 1], attitudes[..., 2])
+    origins = positions  # eq 3.5 with the lever arm as the body-frame point
+    if mount[0] or mount[1]:
+        origins = positions + dcm[..., :, 0] * mount[0] + dcm[..., :, 1] * mount[1]
+    _check_inside(scene, trajectory.name, times, origins, "the scanner is")
+    directions = _directions_from_dcm(dcm, angles + mount[2])
+    true_ranges = cast_rays_3d(
+        scene, origins.reshape(-1, 3), directions.reshape(-1, 3), sensor.max_range
+    ).reshape(starts.size, angles.size)
+    ranges = apply_range_errors(
+        true_ranges, sensor, noise_sigma=noise_sigma, dropout=dropout, rng=rng
+    )
+    scans = ScanSequence.from_ranges(
+        ranges,
+        starts,
+        angles,
+        max_range=sensor.max_range,
+        min_range=sensor.min_range,
+        scan_period=sensor.scan_period if in_scan_motion else 0.0,
+        sensor_pose=mount,
+    )
+    truth = Trajectory3D(starts, positions[:, 0, :], attitudes[:, 0, :], name=trajectory.name)
+    return SimulatedRun3D(scans=scans, truth=truth)

@@ -124,6 +124,7 @@ class ThesisHistogramMatcher(Matcher):
     """
 
     name = "thesis"
+    min_points = 3
 
     def __init__(self, config: ThesisConfig | None = None, **settings):
         self.config = dataclasses.replace(config or ThesisConfig(), **settings)

@@ -1,0 +1,139 @@
+"""Open3D ICP behind the matcher interface: the baseline the histogram matchers are measured by.
+
+Scans become point clouds at z = 0. Point-to-plane ICP needs normals; Open3D's
+``estimate_normals`` on a flat cloud returns normals along z, so the in-plane normals of the
+scan's local line fits (:mod:`.features`) are used instead, and only points that lie on a line are
+kept. ICP needs an initial guess: the prior's pose (zero motion without one); it has no search
+window of its own beyond its correspondence distance.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from ..open3d_support import import_open3d
+from ..scan import Scan
+from .base import Matcher, MatchResult, MotionPrior
+from .features import local_geometry
+
+__all__ = ["IcpConfig", "IcpMatcher"]
+
+
+@dataclasses.dataclass(frozen=True)
+class IcpConfig:
+    """Settings of the ICP baseline.
+
+    Attributes
+    ----------
+    method : {"point_to_plane", "point_to_point"}
+    max_correspondence_distance : float
+        Metres.
+    max_iterations : int
+    relative_fitness, relative_rmse : float
+        Open3D's convergence thresholds.
+    min_fitness : float
+        Least share of the current scan's points with a correspondence for a usable match.
+    """
+
+    method: str = "point_to_plane"
+    max_correspondence_distance: float = 0.5
+    max_iterations: int = 30
+    relative_fitness: float = 1e-6
+    relative_rmse: float = 1e-6
+    min_fitness: float = 0.3
+
+    def __post_init__(self):
+        if self.method not in ("point_to_plane", "point_to_point"):
+            raise ValueError(
+                f"Expected method 'point_to_plane' or 'point_to_point', got {self.method!r}"
+            )
+        if not self.max_correspondence_distance > 0:
+            raise ValueError("Expected a positive max_correspondence_distance")
+
+
+class IcpMatcher(Matcher):
+    """Open3D ICP (point-to-plane with in-plane normals, or point-to-point).
+
+    Parameters
+    ----------
+    config : IcpConfig, optional
+    **settings
+        Overrides of :class:`IcpConfig` fields, e.g. ``method="point_to_point"``.
+    """
+
+    def __init__(self, config: IcpConfig | None = None, **settings):
+        self.config = dataclasses.replace(config or IcpConfig(), **settings)
+        self.name = "icp" if self.config.method == "point_to_plane" else "icp-point"
+        self._o3d = import_open3d()
+        registration = self._o3d.pipelines.registration
+        self._estimation = (
+            registration.TransformationEstimationPointToPlane()
+            if self.config.method == "point_to_plane"
+            else registration.TransformationEstimationPointToPoint()
+        )
+        self._criteria = registration.ICPConvergenceCriteria(
+            relative_fitness=self.config.relative_fitness,
+            relative_rmse=self.config.relative_rmse,
+            max_iteration=self.config.max_iterations,
+        )
+
+    def __getstate__(self):
+        state = super().__getstate__()
+        for key in ("_o3d", "_estimation", "_criteria"):
+            state.pop(key, None)
+        return state
+
+    def __setstate__(self, state):
+        self.__init__(state["config"])
+
+    def __repr__(self) -> str:
+        return f"IcpMatcher({self.config})"
+
+    def prepare(self, scan: Scan):
+        """The scan's line points as an Open3D point cloud with in-plane normals."""
+        o3d = self._o3d
+        geometry = local_geometry(scan)
+        keep = geometry.weight > 0
+        n = int(keep.sum())
+        cloud = o3d.geometry.PointCloud(
+            o3d.utility.Vector3dVector(np.column_stack([geometry.points[keep], np.zeros(n)]))
+        )
+        cloud.normals = o3d.utility.Vector3dVector(
+            np.column_stack([geometry.normal[keep], np.zeros(n)])
+        )
+        return cloud
+
+    def match_points(self, reference: Scan, current: Scan, prior: MotionPrior | None):
+        target = self.prepared(reference)
+        source = self.prepared(current)
+        if len(target.points) < self.min_points or len(source.points) < self.min_points:
+            return MatchResult.failure("too few points on lines for ICP")
+        guess = np.zeros(3) if prior is None else prior.pose
+        init = np.eye(4)
+        c, s = math.cos(guess[2]), math.sin(guess[2])
+        init[:2, :2] = [[c, -s], [s, c]]
+        init[:2, 3] = guess[:2]
+        result = self._o3d.pipelines.registration.registration_icp(
+            source,
+            target,
+            self.config.max_correspondence_distance,
+            init,
+            self._estimation,
+            self._criteria,
+        )
+        transform = np.asarray(result.transformation)
+        pose = np.array(
+            [transform[0, 3], transform[1, 3], math.atan2(transform[1, 0], transform[0, 0])]
+        )
+        diagnostics = {"fitness": result.fitness, "inlier_rmse": result.inlier_rmse}
+        if result.fitness < self.config.min_fitness:
+            failed = MatchResult.failure(
+                f"ICP fitness {result.fitness:.2f} below {self.config.min_fitness:.2f}"
+            )
+            return dataclasses.replace(failed, diagnostics=diagnostics)
+        return MatchResult(
+            pose=pose, usable=True, quality=float(result.fitness), diagnostics=diagnostics
+        )

@@ -1,0 +1,277 @@
+"""Matchers: exactness on noise-free scans, robustness, degeneracy, bad input."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from ladar_core.frames import compose, relative, wrap_angle
+from ladar_core.matchers import (
+    HistogramMatcher,
+    MotionPrior,
+    ThesisHistogramMatcher,
+    make_matcher,
+)
+from ladar_core.scan import Scan
+from ladar_core.scene import Scene2D, builtin_scene
+from ladar_core.sensors import get_sensor
+from ladar_core.simulate import simulate_scan
+
+LD_OEM = get_sensor("ld-oem-1000")
+LMS = get_sensor("lms-200")
+
+
+def _room(width, height, box):
+    """A rectangular room with one corner cut off by a long oblique wall (from 40 % of the way
+    along one side to 40 % of the way along the next) and a rectangular pillar: neither a quarter
+    or half turn nor a shift maps it onto itself, as the thesis's method needs (a nearly
+    symmetric room ties its angle correlation between the true turn and a half turn)."""
+    bx, by, bw, bh = box
+    corners = [(0, 0), (width, 0), (width, 0.6 * height), (0.6 * width, height), (0, height)]
+    pillar = [(bx, by), (bx + bw, by), (bx + bw, by + bh), (bx, by + bh)]
+    segments = [[corners[i], corners[(i + 1) % 5]] for i in range(5)]
+    segments += [[pillar[i], pillar[(i + 1) % 4]] for i in range(4)]
+    return Scene2D(segments=segments, name="random room")
+
+
+def _errors(result, truth):
+    error = result.pose - truth
+    return np.hypot(error[0], error[1]), abs(wrap_angle(error[2]))
+
+
+rooms = st.tuples(
+    st.floats(8.0, 20.0),
+    st.floats(6.0, 15.0),
+    st.floats(0.1, 0.3),
+    st.floats(0.65, 0.8),
+    st.floats(0.5, 1.0),
+    st.floats(0.5, 1.0),
+)
+motions = st.tuples(st.floats(-0.3, 0.3), st.floats(-0.3, 0.3), st.floats(-10.0, 10.0))
+
+
+def _pair(room, start, motion):
+    width, height, fx, fy, bw, bh = room
+    scene = _room(width, height, (fx * width, fy * height, bw, bh))
+    pose1 = np.array(
+        [1.0 + start[0] * (0.45 * width - 1.0), 1.0 + start[1] * (0.4 * height - 1.0), start[2]]
+    )
+    step = np.array([motion[0], motion[1], math.radians(motion[2])])
+    pose2 = compose(pose1, step)
+    scans = [
+        simulate_scan(scene, LD_OEM.replace(range_resolution=0.0), p, noise_sigma=0.0)
+        for p in (pose1, pose2)
+    ]
+    return scans, step
+
+
+starts = st.tuples(st.floats(0, 1), st.floats(0, 1), st.floats(-math.pi, math.pi))
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(rooms, starts, motions)
+def test_improved_matcher_is_exact_on_noise_free_random_rooms(room, start, motion):
+    (reference, current), step = _pair(room, start, motion)
+    result = HistogramMatcher().match(reference, current)
+    assert result.usable, result.reason
+    translation, rotation = _errors(result, step)
+    assert translation < 1e-3
+    assert math.degrees(rotation) < 0.01
+
+
+def _half_window_apart(length: float) -> bool:
+    """True when two walls ``length`` apart fall half the thesis's 4 m window apart (mod 4 m):
+    their distance-histogram peaks then tie under a 2 m shift (DESIGN.md's aliasing pitfall)."""
+    return abs(math.fmod(length, 4.0) - 2.0) < 0.25
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(rooms, starts, motions)
+def test_thesis_matcher_is_within_one_bin_on_noise_free_random_rooms(room, start, motion):
+    assume(not (_half_window_apart(room[0]) or _half_window_apart(room[1])))
+    (reference, current), step = _pair(room, start, motion)
+    result = ThesisHistogramMatcher().match(reference, current)
+    if not result.usable:
+        assert "equal maxima" in result.reason
+        return
+    error = result.pose - step
+    assert math.degrees(abs(wrap_angle(error[2]))) <= 0.1 + 1e-9
+    # Rotation to the nearest 0.1 deg, then translation to the nearest cm along the main
+    # direction: one bin each, plus what a 0.1 deg rotation error moves a 2 m lever.
+    bound = 0.01 * math.sqrt(2) + 2.0 * math.radians(0.1)
+    assert math.hypot(error[0], error[1]) <= bound
+
+
+def test_thesis_matcher_on_a_hand_computed_example():
+    """Five points on two walls; the current scan is the same points seen from 0.5 m, 0.25 m
+    further on, without rotation. Segment directions 90, 90, 135, 180 deg in both scans give
+    theta = 0; folded into 90 deg they make bin 0 the main direction, alpha = 0.05 deg (its
+    centre); the x coordinates (2, 2, 2, 1, 0) and y coordinates (-1, 0, 1, 2, 2), each put at a
+    bin centre (+5 mm), shift by exactly 50 and 25 bins: aligned translation (0.50, 0.25) m,
+    turned back by alpha."""
+    points = np.array([[2, -1], [2, 0], [2, 1], [1, 2], [0, 2]], dtype=float) + 0.005
+    moved = points - [0.5, 0.25]
+
+    def scan_of(pts):
+        return Scan(ranges=np.hypot(*pts.T), angles=np.arctan2(pts[:, 1], pts[:, 0]))
+
+    result = ThesisHistogramMatcher().match(scan_of(points), scan_of(moved))
+    assert result.usable, result.reason
+    alpha = math.radians(0.05)
+    assert result.diagnostics["theta"] == 0.0
+    assert result.diagnostics["alpha"] == pytest.approx(alpha)
+    np.testing.assert_allclose(result.diagnostics["aligned_translation"], [0.50, 0.25], atol=1e-12)
+    expected = [
+        0.5 * math.cos(alpha) - 0.25 * math.sin(alpha),
+        0.5 * math.sin(alpha) + 0.25 * math.cos(alpha),
+        0.0,
+    ]
+    np.testing.assert_allclose(result.pose, expected, atol=1e-12)
+
+
+def test_thesis_matcher_reports_ties_as_unusable():
+    # A straight wall sampled every centimetre over the whole 4 m window: one point per bin of
+    # the distance histogram along it, so every shift along the wall correlates the same.
+    y = -2.0 + 0.005 + 0.01 * np.arange(400)
+    scan = Scan(ranges=np.hypot(2.0, y), angles=np.arctan2(y, 2.0))
+    result = ThesisHistogramMatcher().match(scan, scan)
+    assert not result.usable
+    assert result.reason == "the y correlation has 400 equal maxima"
+
+
+def test_180_degree_scanner_in_the_ant_room():
+    scene = builtin_scene("ant")
+    rng = np.random.default_rng(4)
+    matcher = HistogramMatcher()
+    worst = [0.0, 0.0]
+    for _ in range(10):
+        pose = np.array([rng.uniform(1.5, 5.5), rng.uniform(2.0, 13.0), rng.uniform(-3, 3)])
+        step = np.array([rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2), rng.uniform(-0.1, 0.1)])
+        scans = [
+            simulate_scan(scene, LMS, p, noise_sigma=0.01, rng=rng)
+            for p in (pose, compose(pose, step))
+        ]
+        result = matcher.match(*scans)
+        assert result.usable, result.reason
+        worst = np.maximum(worst, _errors(result, step))
+    assert worst[0] < 0.02
+    assert math.degrees(worst[1]) < 0.3
+
+
+def test_hallway_is_flagged_degenerate_along_its_length():
+    scene = builtin_scene("hallway")
+    short_range = LD_OEM.replace(max_range=20.0)
+    rng = np.random.default_rng(5)
+    pose = np.array([50.0, 1.0, 0.0])
+    step = np.array([0.3, 0.05, math.radians(1.0)])
+    scans = [
+        simulate_scan(scene, short_range, p, noise_sigma=0.02, rng=rng)
+        for p in (pose, compose(pose, step))
+    ]
+    prior = MotionPrior(pose=np.array([0.25, 0.0, 0.0]))
+    result = HistogramMatcher().match(*scans, prior=prior)
+    assert result.usable
+    assert result.degenerate_x and not result.degenerate_y
+    assert result.pose[1] == pytest.approx(step[1], abs=0.01)
+    assert result.pose[2] == pytest.approx(step[2], abs=math.radians(0.1))
+    assert result.pose[0] == pytest.approx(0.25, abs=1e-3)  # held at the prior (truth 0.3)
+    assert math.isinf(result.covariance[0, 0]) and np.isfinite(result.covariance[1, 1])
+    room = HistogramMatcher().match(
+        *[
+            simulate_scan(builtin_scene("ant"), LD_OEM, p, noise_sigma=0.02, rng=rng)
+            for p in ((3.0, 5.0, 0.2), (3.2, 5.1, 0.25))
+        ]
+    )
+    assert not room.degenerate
+
+
+def test_rotation_window_keeps_a_square_room_from_turning_by_90_degrees():
+    square = Scene2D(
+        segments=[[(0, 0), (10, 0)], [(10, 0), (10, 10)], [(10, 10), (0, 10)], [(0, 10), (0, 0)]]
+    )
+    pose = np.array([5.0, 5.0, 0.0])
+    step = np.array([0.05, -0.05, math.radians(3.0)])
+    scans = [simulate_scan(square, LD_OEM, p, noise_sigma=0.0) for p in (pose, compose(pose, step))]
+    result = HistogramMatcher().match(*scans, prior=MotionPrior(rotation_window=math.radians(20)))
+    assert math.degrees(abs(wrap_angle(result.pose[2] - step[2]))) < 0.01
+
+
+def test_mounted_scanner_gives_the_vehicle_motion():
+    scene = builtin_scene("ant")
+    mount = (0.4, -0.2, math.radians(90.0))
+    pose = np.array([3.0, 6.0, 0.3])
+    step = np.array([0.15, 0.05, math.radians(4.0)])
+    scans = [
+        simulate_scan(scene, LD_OEM, p, noise_sigma=0.0, sensor_pose=mount)
+        for p in (pose, compose(pose, step))
+    ]
+    for name in ("histogram", "icp"):
+        result = make_matcher(name).match(*scans)
+        translation, rotation = _errors(result, step)
+        assert translation < 2e-3, name
+        assert math.degrees(rotation) < 0.02, name
+    # Without the mount conversion the answer is the scanner's motion, which is far off.
+    bare = [s.__class__(ranges=s.ranges, angles=s.angles) for s in scans]
+    assert _errors(make_matcher("histogram").match(*bare), step)[0] > 0.02
+
+
+def _good_scan():
+    return simulate_scan(builtin_scene("ant"), LD_OEM, (3.0, 5.0, 0.2), noise_sigma=0.0)
+
+
+@pytest.mark.parametrize("name", ["thesis", "histogram", "icp", "icp-point"])
+@pytest.mark.parametrize(
+    ("case", "make"),
+    [
+        ("all NaN", lambda s: s.with_ranges(np.full(len(s), np.nan))),
+        ("all inf", lambda s: s.with_ranges(np.full(len(s), np.inf))),
+        ("all zero", lambda s: s.with_ranges(np.zeros(len(s)))),
+        ("two points", lambda s: s.with_ranges(np.where(np.arange(len(s)) < 2, 3.0, np.nan))),
+    ],
+)
+def test_bad_scans_give_unusable_results_with_a_reason(name, case, make):
+    good = _good_scan()
+    matcher = make_matcher(name)
+    for reference, current in ((make(good), good), (good, make(good))):
+        result = matcher.match(reference, current)
+        assert not result.usable, case
+        assert result.reason
+        assert np.all(np.isnan(result.pose))
+
+
+@pytest.mark.parametrize("name", ["thesis", "histogram", "icp"])
+def test_mismatched_geometry_is_answered_not_raised(name):
+    scene = builtin_scene("ant")
+    wide = simulate_scan(scene, LD_OEM, (3.0, 5.0, 0.2), noise_sigma=0.0)
+    narrow = simulate_scan(scene, LMS, (3.05, 5.0, 0.2), noise_sigma=0.0)
+    result = make_matcher(name).match(wide, narrow)
+    assert isinstance(result.usable, bool)
+    if name == "histogram":
+        assert result.usable
+        assert _errors(result, relative((3.0, 5.0, 0.2), (3.05, 5.0, 0.2)))[0] < 0.01
+    assert not make_matcher(name).match(wide, "not a scan").usable
+
+
+def test_icp_baselines_recover_a_small_motion():
+    scene = builtin_scene("ant")
+    rng = np.random.default_rng(8)
+    pose = np.array([3.0, 5.0, 0.3])
+    step = np.array([0.1, 0.02, math.radians(1.7)])
+    scans = [
+        simulate_scan(scene, LD_OEM, p, noise_sigma=0.02, rng=rng)
+        for p in (pose, compose(pose, step))
+    ]
+    for name in ("icp", "icp-point"):
+        result = make_matcher(name).match(*scans)
+        assert result.usable
+        translation, rotation = _errors(result, step)
+        assert translation < 0.02 and math.degrees(rotation) < 0.2, name
+
+
+def test_unknown_matcher_name():
+    with pytest.raises(KeyError, match="known matchers"):
+        make_matcher("magic")

@@ -1,0 +1,133 @@
+"""Odometry: scan selection by stride and rate, keyframes, unusable matches, accuracy."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from ladar_core.deskew import deskew, pose_after
+from ladar_core.frames import compose, relative, transform_points, wrap_angle
+from ladar_core.matchers import HistogramMatcher, ThesisHistogramMatcher
+from ladar_core.odometry import OdometryConfig, run_odometry, select_scans
+from ladar_core.scan import ScanSequence
+from ladar_core.scene import builtin_scene
+from ladar_core.sensors import get_sensor
+from ladar_core.simulate import simulate_run
+from ladar_core.trajectory import Trajectory2D, builtin_trajectory
+
+LD_OEM = get_sensor("ld-oem-1000")
+
+
+def test_select_by_stride_and_by_rate():
+    times = np.arange(0.0, 10.0, 0.1)
+    np.testing.assert_array_equal(select_scans(times, stride=3), np.arange(0, 100, 3))
+    np.testing.assert_array_equal(select_scans(times, rate=5.0), np.arange(0, 100, 2))
+    np.testing.assert_array_equal(select_scans(times, rate=1.0), np.arange(0, 100, 10))
+
+
+def test_a_dropped_frame_means_the_next_available_scan():
+    times = np.delete(np.arange(0.0, 3.0, 0.1), [10, 20])  # scans at 1.0 s and 2.0 s missing
+    chosen = times[select_scans(times, rate=1.0)]
+    np.testing.assert_allclose(chosen, [0.0, 1.1, 2.1])
+
+
+def test_backward_time_stamps_do_not_count_as_time_passing():
+    times = np.array([0.0, 0.5, 1.2, 0.9, 1.4, 2.3, 2.6])
+    np.testing.assert_array_equal(select_scans(times, rate=1.0), [0, 2, 5])
+
+
+def test_config_rejects_both_stride_and_rate():
+    with pytest.raises(ValueError, match="either a stride or a rate"):
+        OdometryConfig(stride=2, rate=5.0)
+
+
+def _run(duration=12.0, noise=0.02, seed=1):
+    loop = builtin_trajectory("ant-loop")
+    part = loop.resample(loop.times[loop.times <= duration])
+    return simulate_run(
+        builtin_scene("ant"), part, LD_OEM, noise_sigma=noise, rng=np.random.default_rng(seed)
+    )
+
+
+def _final_error(result, run):
+    truth = relative(run.truth.poses[0], run.truth.poses)[result.indices]
+    error = result.poses - truth
+    return math.hypot(error[-1, 0], error[-1, 1]), abs(wrap_angle(error[-1, 2]))
+
+
+def test_improved_odometry_on_a_simulated_run():
+    run = _run()
+    result = run_odometry(run.scans, HistogramMatcher())
+    assert result.n_unusable == 0
+    np.testing.assert_array_equal(result.poses[0], 0.0)
+    position, heading = _final_error(result, run)
+    assert position < 0.03
+    assert math.degrees(heading) < 0.2
+    assert 1 < result.keyframe.sum() < len(result.indices)
+
+
+def test_in_scan_motion_compensation_pays_off():
+    run = _run(noise=0.0)
+    with_it = _final_error(run_odometry(run.scans, HistogramMatcher()), run)
+    without = _final_error(
+        run_odometry(run.scans, HistogramMatcher(), OdometryConfig(deskew_passes=0)), run
+    )
+    assert with_it[1] < without[1] / 3
+
+
+def test_thesis_odometry_matches_consecutive_scans_at_the_rate_asked():
+    run = _run(noise=0.0)
+    config = OdometryConfig(rate=5.0, keyframes=False, predict=False, deskew_passes=0)
+    result = run_odometry(run.scans, ThesisHistogramMatcher(), config)
+    np.testing.assert_allclose(np.diff(result.times), 0.2, atol=1e-9)
+    assert result.keyframe.all()
+    position, heading = _final_error(result, run)
+    assert position < 0.3 and math.degrees(heading) < 1.5
+
+
+def test_unusable_matches_are_skipped_counted_and_bridged():
+    run = _run(duration=4.0)
+    scans = list(run.scans)
+    for k in (10, 11):
+        scans[k] = scans[k].with_ranges(np.full(len(scans[k]), np.nan))
+    result = run_odometry(ScanSequence(scans), HistogramMatcher())
+    np.testing.assert_array_equal(np.flatnonzero(~result.usable), [10, 11])
+    assert result.n_unusable == 2
+    assert sum(result.reasons.values()) == 2
+    assert "valid returns" in next(iter(result.reasons))
+    position, _ = _final_error(result, run)
+    assert position < 0.02
+
+
+def test_poses_for_every_input_scan_interpolate_between_used_ones():
+    run = _run(duration=4.0, noise=0.0)
+    result = run_odometry(run.scans, HistogramMatcher(), OdometryConfig(stride=4))
+    every = result.poses_at_all_scans(len(run.scans))
+    assert every.shape == (len(run.scans), 3)
+    np.testing.assert_allclose(every[result.indices], result.poses)
+    middle = every[2]
+    np.testing.assert_allclose(middle[:2], 0.5 * (result.poses[0, :2] + result.poses[1, :2]))
+
+
+def test_deskew_undoes_in_scan_motion():
+    velocity = np.array([1.0, 0.3, 0.8])
+    times = np.linspace(0.0, 0.3, 3001)
+    start = np.array([3.0, 5.0, 0.4])
+    path = Trajectory2D(times, compose(start, pose_after(velocity, times)))
+    exact = LD_OEM.replace(range_resolution=0.0)
+    scan = simulate_run(builtin_scene("ant"), path, exact, noise_sigma=0.0).scans[0]
+    scene = builtin_scene("ant")
+    raw = scene.distance_to_walls(transform_points(start, scan.points()))
+    fixed = deskew(scan, velocity)
+    assert fixed.scan_period == 0.0 and fixed.n_valid == scan.n_valid
+    assert np.all(np.diff(fixed.angles) > 0)
+    after = scene.distance_to_walls(transform_points(start, fixed.points()))
+    assert raw.max() > 0.2
+    assert after.max() < 1e-6
+
+
+def test_no_scans_is_an_error():
+    with pytest.raises(ValueError, match="at least one scan"):
+        run_odometry([], HistogramMatcher())
