@@ -40,3 +40,32 @@ def aces_log(aces_log_path):
     from ladar_core.io import read_carmen
 
     return read_carmen(aces_log_path)
+
+
+@pytest.fixture(scope="session")
+def executed(tmp_path_factory):
+    """Run a chapter once per session (QUICK=True) and return its results JSON."""
+    import jupytext
+    import papermill
+
+    from ladar_core.results import read_results
+
+    out = tmp_path_factory.mktemp("book")
+    cache: dict[str, dict] = {}
+
+    def run(chapter: str) -> dict:
+        if chapter not in cache:
+            notebook = out / f"{chapter}.ipynb"
+            jupytext.write(jupytext.read(ROOT / "book" / f"{chapter}.py"), notebook)
+            papermill.execute_notebook(
+                notebook,
+                out / f"{chapter}.executed.ipynb",
+                parameters={"QUICK": True, "RESULTS_DIR": str(out / "results")},
+                cwd=str(ROOT / "book"),
+                kernel_name="python3",
+                progress_bar=False,
+            )
+            cache[chapter] = read_results(out / "results", chapter)
+        return cache[chapter]
+
+    return run
