@@ -3,10 +3,10 @@
 ::
 
     ladar simulate --scene NAME|FILE.json --trajectory NAME|FILE.csv [--sensor NAME]
-                   [--noise SIGMA_M] [--rate HZ] [--mode 2d] [--seed N] -o OUT.clf
+                   [--noise SIGMA_M] [--rate HZ] [--mode 2d|3d] [--seed N] -o OUT.clf
                    [--truth OUT.tum]
     ladar odometry IN.clf[.bz2] -o OUT.tum [--method NAME] [--rate HZ] [--filter N]
-                   [--fov-deg DEG]
+                   [--fov-deg DEG] [--scan-period S]
 
 Errors (a missing or malformed file, a bad argument) print one line naming the problem to
 stderr and exit with status 2; stdout carries nothing but what a command is asked to print.
@@ -15,6 +15,7 @@ stderr and exit with status 2; stdout carries nothing but what a command is aske
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import sys
 import time
@@ -31,12 +32,19 @@ from .io import (
     write_carmen,
     write_tum,
 )
+from .io.tum import quaternions_from_euler
 from .matchers import MATCHERS, make_matcher
 from .odometry import OdometryConfig, run_odometry
-from .scene import BUILTIN_SCENES, builtin_scene
+from .quadrotor import PROFILE_NAMES, builtin_profile
+from .scan import ScanSequence
+from .scene import BUILTIN_SCENES, Scene2D, builtin_scene
+from .scene3d import Scene3D, extrude
 from .sensors import SENSORS, get_sensor
-from .simulate import simulate_run
-from .trajectory import BUILTIN_TRAJECTORIES, builtin_trajectory
+from .simulate import simulate_run, simulate_run_3d
+from .trajectory import BUILTIN_TRAJECTORIES, Trajectory3D, builtin_trajectory
+
+FLIGHT_ALTITUDE = 1.5
+"""Height (m) at which a planar trajectory is flown in ``--mode 3d`` (level, mid-room)."""
 
 __all__ = ["main"]
 
@@ -56,16 +64,28 @@ def _scene(spec: str):
     return read_scene(path)
 
 
-def _trajectory(spec: str):
-    if spec.lower() in BUILTIN_TRAJECTORIES:
-        return builtin_trajectory(spec)
-    path = Path(spec)
-    if not path.is_file():
-        raise CommandError(
-            f"trajectory {spec!r} is neither a built-in ({', '.join(BUILTIN_TRAJECTORIES)}) "
-            "nor a file"
-        )
-    return read_trajectory_csv(path)
+def _trajectory(spec: str, mode: str):
+    """A Trajectory2D (2d) or Trajectory3D (3d): built-ins, quadrotor profiles or a CSV file."""
+    key = spec.lower()
+    if key in PROFILE_NAMES:
+        flight = builtin_profile(key).trajectory
+        return flight if mode == "3d" else flight.to_2d()
+    if key in BUILTIN_TRAJECTORIES:
+        planar = builtin_trajectory(spec)
+    else:
+        path = Path(spec)
+        if not path.is_file():
+            names = ", ".join([*BUILTIN_TRAJECTORIES, *PROFILE_NAMES])
+            raise CommandError(f"trajectory {spec!r} is neither a built-in ({names}) nor a file")
+        planar = read_trajectory_csv(path)
+    if mode == "2d":
+        return planar
+    level = np.zeros((len(planar), 3))
+    level[:, 2] = planar.poses[:, 2]
+    heights = np.full(len(planar), FLIGHT_ALTITUDE)
+    return Trajectory3D(
+        planar.times, np.column_stack([planar.poses[:, :2], heights]), level, name=planar.name
+    )
 
 
 def _mount(text: str) -> tuple[float, float, float]:
@@ -96,25 +116,33 @@ def _positive(text: str) -> float:
 
 def _cmd_simulate(args) -> int:
     scene = _scene(args.scene)
-    trajectory = _trajectory(args.trajectory)
+    trajectory = _trajectory(args.trajectory, args.mode)
     sensor = get_sensor(args.sensor)
-    clearance = scene.distance_to_walls(trajectory.poses[:, :2]).min()
-    if clearance < 0.05:
-        raise CommandError(
-            f"trajectory {trajectory.name!r} comes within {clearance:.3f} m of a wall of scene "
-            f"{scene.name!r}; it must stay inside the free space"
-        )
-    run = simulate_run(
-        scene,
-        trajectory,
-        sensor,
-        rate=args.rate,
-        noise_sigma=args.noise,
-        dropout=args.dropout,
-        rng=np.random.default_rng(args.seed),
-        sensor_pose=args.mount,
-        in_scan_motion=not args.no_in_scan_motion,
-    )
+    if isinstance(scene, Scene3D) and args.mode == "2d":
+        raise CommandError(f"scene {scene.name!r} is a 3D scene; simulate it with --mode 3d")
+    if isinstance(scene, Scene2D):
+        xy = trajectory.positions[:, :2] if args.mode == "3d" else trajectory.poses[:, :2]
+        clearance = scene.distance_to_walls(xy).min()
+        if clearance < 0.05:
+            raise CommandError(
+                f"trajectory {trajectory.name!r} comes within {clearance:.3f} m of a wall of "
+                f"scene {scene.name!r}; it must stay inside the free space"
+            )
+    options = {
+        "rate": args.rate,
+        "noise_sigma": args.noise,
+        "dropout": args.dropout,
+        "rng": np.random.default_rng(args.seed),
+        "sensor_pose": args.mount,
+        "in_scan_motion": not args.no_in_scan_motion,
+    }
+    if args.mode == "3d":
+        scene3d = scene if isinstance(scene, Scene3D) else extrude(scene)
+        run = simulate_run_3d(scene3d, trajectory, sensor, **options)
+        truth = np.column_stack([run.truth.positions, quaternions_from_euler(run.truth.attitudes)])
+    else:
+        run = simulate_run(scene, trajectory, sensor, **options)
+        truth = run.truth.poses
     write_carmen(
         args.output,
         run.scans,
@@ -122,7 +150,7 @@ def _cmd_simulate(args) -> int:
         accuracy=sensor.range_sigma if args.noise is None else args.noise,
     )
     if args.truth:
-        write_tum(args.truth, run.truth.times, run.truth.poses)
+        write_tum(args.truth, run.truth.times, truth)
     return 0
 
 
@@ -141,6 +169,9 @@ def _cmd_odometry(args) -> int:
             f"{args.log}: {reversals} scan(s) stamped earlier than the scan before them; "
             "they are processed in file order and written with their own stamps"
         )
+    scans = log.scans
+    if args.scan_period is not None:
+        scans = ScanSequence(dataclasses.replace(s, scan_period=args.scan_period) for s in scans)
     settings = {}
     if args.filter is not None:
         settings["filter_setting"] = args.filter
@@ -161,7 +192,7 @@ def _cmd_odometry(args) -> int:
         leave=False,
     ) as bar:
         result = run_odometry(
-            log.scans, matcher, config, progress=lambda done: bar.update(done - bar.n)
+            scans, matcher, config, progress=lambda done: bar.update(done - bar.n)
         )
     elapsed = time.perf_counter() - started
     poses = result.poses_at_all_scans(len(log.scans))
@@ -222,7 +253,14 @@ def _parser() -> argparse.ArgumentParser:
         metavar="HZ",
         help="scans written per second (default: every revolution)",
     )
-    sim.add_argument("--mode", choices=["2d"], default="2d", help="simulation mode")
+    sim.add_argument(
+        "--mode",
+        choices=["2d", "3d"],
+        default="2d",
+        help="2d: walls as segments; 3d: walls as planes with floor and ceiling, "
+        "the vehicle's roll and pitch tilting the scan (profiles 1-4 fly the "
+        "quadrotor; a planar trajectory is flown level at 1.5 m)",
+    )
     sim.add_argument("--seed", type=int, default=0, help="seed of the random generator")
     sim.add_argument(
         "--dropout",
@@ -303,6 +341,14 @@ def _parser() -> argparse.ArgumentParser:
         default=None,
         metavar="DEG",
         help="field of view of FLASER scans (default 180)",
+    )
+    odo.add_argument(
+        "--scan-period",
+        type=_non_negative,
+        default=None,
+        metavar="S",
+        help="seconds one sweep of the scanner takes, to compensate the motion "
+        "during a sweep (CARMEN logs do not record it; default 0: instantaneous)",
     )
     odo.set_defaults(run=_cmd_odometry)
     return parser

@@ -144,3 +144,140 @@ def test_console_script_is_installed():
     result = subprocess.run([exe, "--version"], capture_output=True, text=True, check=False)
     assert result.returncode == 0
     assert result.stdout.startswith("ladar ")
+
+
+def test_simulate_3d_profile_writes_full_attitude_truth(tmp_path):
+    out, truth = tmp_path / "p3.clf", tmp_path / "p3.tum"
+    status = main(
+        [
+            "simulate",
+            "--scene",
+            "ant",
+            "--trajectory",
+            "profile3",
+            "--mode",
+            "3d",
+            "--rate",
+            "5",
+            "--noise",
+            "0.02",
+            "-o",
+            str(out),
+            "--truth",
+            str(truth),
+        ]
+    )
+    assert status == 0
+    log, tum = read_carmen(out), read_tum(truth)
+    assert len(log) == len(tum) == 220  # 44 s at 5 Hz
+    assert set(log.messages) == {"ROBOTLASER1"}
+    np.testing.assert_allclose(tum.positions[0], [5.8, 7.0, 1.5], atol=1e-6)
+    assert np.abs(tum.quaternions[:, :2]).max() > 1e-3  # roll and pitch are there
+    assert tum.positions[:, 0].max() > 21.0  # into the hallway
+
+
+def test_simulate_rejects_a_3d_scene_in_2d_mode(tmp_path):
+    from ladar_core.io import write_scene
+    from ladar_core.scene3d import builtin_scene_3d
+
+    path = tmp_path / "ant3d.json"
+    write_scene(path, builtin_scene_3d("ant"))
+    result = _ladar("simulate", "--scene", path, "--trajectory", "ant-loop", "-o", tmp_path / "x")
+    assert result.returncode == 2
+    assert "is a 3D scene; simulate it with --mode 3d" in result.stderr
+    ok = _ladar(
+        "simulate",
+        "--scene",
+        path,
+        "--trajectory",
+        "ant-hover",
+        "--mode",
+        "3d",
+        "-o",
+        tmp_path / "y.clf",
+    )
+    assert ok.returncode == 0, ok.stderr
+
+
+def test_odometry_writes_one_pose_per_scan_starting_at_identity(tmp_path):
+    log = tmp_path / "sim.clf"
+    assert (
+        main(
+            [
+                "simulate",
+                "--scene",
+                "ant",
+                "--trajectory",
+                "ant-loop",
+                "--noise",
+                "0.01",
+                "--rate",
+                "5",
+                "-o",
+                str(log),
+                "--truth",
+                str(tmp_path / "truth.tum"),
+            ]
+        )
+        == 0
+    )
+    out = tmp_path / "est.tum"
+    result = _ladar("odometry", log, "-o", out)  # the sweep time comes from the log's PARAM
+    assert result.returncode == 0, result.stderr
+    assert result.stdout == ""
+    est, truth = read_tum(out), read_tum(tmp_path / "truth.tum")
+    assert len(est) == len(truth)
+    np.testing.assert_allclose(est.times, truth.times, atol=1e-6)
+    np.testing.assert_array_equal(est.poses_2d()[0], 0.0)
+    np.testing.assert_array_equal(est.quaternions[0], [0, 0, 0, 1])
+    from ladar_core.frames import relative
+
+    true_rel = relative(truth.poses_2d()[0], truth.poses_2d())
+    assert np.hypot(*(est.poses_2d()[-1, :2] - true_rel[-1, :2])) < 0.05
+    assert "matched with histogram" in result.stderr
+
+
+def test_odometry_skips_bad_lines_and_says_so(tmp_path):
+    log = tmp_path / "sim.clf"
+    assert (
+        main(
+            [
+                "simulate",
+                "--scene",
+                "ant",
+                "--trajectory",
+                "ant-hover",
+                "--sensor",
+                "lms-200",
+                "--noise",
+                "0.01",
+                "-o",
+                str(log),
+            ]
+        )
+        == 0
+    )
+    lines = log.read_text().splitlines()
+    lines[5] = lines[5][: len(lines[5]) // 2]
+    lines.insert(9, "FLASER 3 1 2 three 0 0 0 0 0 0 1.0 host 0")
+    log.write_text("\n".join(lines) + "\n")
+    out = tmp_path / "est.tum"
+    result = _ladar("odometry", log, "-o", out, "--method", "thesis")
+    assert result.returncode == 0, result.stderr
+    assert "skipped 2 bad line(s)" in result.stderr
+    scans = sum(line.startswith("FLASER") for line in lines)
+    assert len(read_tum(out)) == scans - 2  # the two bad lines
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [(None, "No such file"), ("", "no laser scans"), ("# only a comment\n", "no laser scans")],
+)
+def test_odometry_on_a_missing_or_empty_log_exits_2(tmp_path, content, message):
+    log = tmp_path / "in.clf"
+    if content is not None:
+        log.write_text(content)
+    result = _ladar("odometry", log, "-o", tmp_path / "out.tum")
+    assert result.returncode == 2
+    assert message in result.stderr
+    assert "Traceback" not in result.stderr

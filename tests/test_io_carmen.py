@@ -41,6 +41,7 @@ def _assert_same_scans(read, written):
         )
         assert a.time == pytest.approx(b.time, abs=PRINT_PRECISION)
         assert a.max_range == b.max_range
+        assert a.scan_period == b.scan_period
         np.testing.assert_allclose(a.sensor_pose, b.sensor_pose, rtol=0, atol=PRINT_PRECISION)
 
 
@@ -182,7 +183,9 @@ def test_no_return_is_written_as_max_range_and_read_back_invalid(tmp_path):
     run = _simulated("ld-oem-1000")
     path = tmp_path / "sim.clf"
     write_carmen(path, run.scans)
-    tokens = path.read_text().splitlines()[2].split()
+    tokens = next(
+        line for line in path.read_text().splitlines() if line.startswith("ROBOT")
+    ).split()
     n = int(tokens[8])
     readings = np.array(tokens[9 : 9 + n], dtype=float)
     first = run.scans[0]

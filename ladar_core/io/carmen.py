@@ -17,7 +17,10 @@ robot (``odom_*`` / ``robot_*``). Readings at or above the maximum range mean "n
 ``FLASER``, which does not carry the maximum range, it is the largest reading of the log when that
 value repeats (a saturated scanner), unless given.
 
-Other message types (``PARAM``, ``SYNC``, ...) and ``#`` comments are ignored.
+A sweep's duration is not part of either message; logs written by :func:`write_carmen` carry it
+as ``PARAM ladar_scan_period SECONDS``, which the reader applies to every scan (other logs: 0,
+an instantaneous sweep). Other message types (``PARAM``, ``SYNC``, ...) and ``#`` comments are
+ignored.
 """
 
 from __future__ import annotations
@@ -37,6 +40,7 @@ __all__ = ["LaserLog", "SkippedLine", "read_carmen", "write_carmen"]
 _FLASER_TRAILER = 9  # x y theta odom_x odom_y odom_theta ipc_timestamp hostname logger_timestamp
 _ROBOTLASER_TRAILER = 14  # 6 poses, tv rv forward side turn_axis, timestamp hostname logger
 _MOUNT_TOLERANCE = 1e-4
+_SCAN_PERIOD_PARAM = "ladar_scan_period"
 _SATURATION_MIN_SHARE = 1e-4
 
 
@@ -270,6 +274,7 @@ def read_carmen(
     records: list[_Record] = []
     odometry: list[np.ndarray] = []
     skipped: list[SkippedLine] = []
+    scan_period = 0.0
 
     def reject(line: int, reason: str):
         if strict:
@@ -291,6 +296,11 @@ def read_carmen(
                     elif kind == "ODOM":
                         odometry.append(_parse_odom(tokens))
                         continue
+                    elif kind == "PARAM" and len(tokens) >= 3 and tokens[1] == _SCAN_PERIOD_PARAM:
+                        scan_period = float(tokens[2])
+                        if not (math.isfinite(scan_period) and scan_period >= 0):
+                            raise ValueError(f"invalid scan period {tokens[2]!r}")
+                        continue
                     else:
                         continue
                 except ValueError as exc:
@@ -304,10 +314,10 @@ def read_carmen(
     if not records:
         raise FileFormatError(path, None, "no laser scans (FLASER or ROBOTLASER1 lines) found")
     flaser_max = _saturation_range(records) if max_range is None else float(max_range)
-    return _build_log(path, records, odometry, skipped, fov, flaser_max)
+    return _build_log(path, records, odometry, skipped, fov, flaser_max, scan_period)
 
 
-def _build_log(path, records, odometry, skipped, fov, flaser_max) -> LaserLog:
+def _build_log(path, records, odometry, skipped, fov, flaser_max, scan_period) -> LaserLog:
     robot = np.array([r.robot_pose for r in records])
     laser = np.array([r.laser_pose for r in records])
     mounts = relative(robot, laser)
@@ -329,6 +339,7 @@ def _build_log(path, records, odometry, skipped, fov, flaser_max) -> LaserLog:
                 angles=angles,
                 time=record.time,
                 max_range=flaser_max if record.message == "FLASER" else record.max_range,
+                scan_period=scan_period,
                 sensor_pose=mount,
             )
         )
@@ -409,6 +420,9 @@ def write_carmen(
     with open_text(path, "w") as out:
         out.write("# written by ladar_core.io.write_carmen\n")
         out.write("# message_name [message contents] ipc_timestamp ipc_hostname logger_timestamp\n")
+        periods = {scan.scan_period for scan in scans}
+        if len(periods) == 1 and (period := periods.pop()) > 0:
+            out.write(f"PARAM {_SCAN_PERIOD_PARAM} {period!r} {hostname} 0\n")
         for i, scan in enumerate(scans):
             laser = compose(robot[i], scan.sensor_pose)
             kind = message or ("FLASER" if _flaser_compatible(scan) else "ROBOTLASER1")

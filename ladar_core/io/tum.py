@@ -14,7 +14,13 @@ from ..frames import check_poses
 from ..trajectory import Trajectory2D
 from .errors import FileFormatError, numbered_lines, open_text
 
-__all__ = ["TumTrajectory", "read_tum", "write_tum"]
+__all__ = [
+    "TumTrajectory",
+    "quaternions_from_euler",
+    "quaternions_from_yaw",
+    "read_tum",
+    "write_tum",
+]
 
 _UNIT_TOLERANCE = 1e-3
 
@@ -60,6 +66,33 @@ def quaternions_from_yaw(yaw) -> np.ndarray:
     half = 0.5 * np.asarray(yaw, dtype=float)
     zeros = np.zeros_like(half)
     return np.column_stack([zeros, zeros, np.sin(half), np.cos(half)])
+
+
+def quaternions_from_euler(attitudes) -> np.ndarray:
+    """Unit quaternions ``(qx, qy, qz, qw)`` of ``Rz(yaw) Ry(pitch) Rx(roll)`` (the DCM of
+    :func:`ladar_core.frames.nav_from_body_dcm`).
+
+    Parameters
+    ----------
+    attitudes : array_like, shape (N, 3)
+        ``(roll, pitch, yaw)`` in radians.
+
+    Returns
+    -------
+    numpy.ndarray, shape (N, 4)
+    """
+    roll, pitch, yaw = (0.5 * np.asarray(attitudes, dtype=float).reshape(-1, 3)).T
+    cr, sr = np.cos(roll), np.sin(roll)
+    cp, sp = np.cos(pitch), np.sin(pitch)
+    cy, sy = np.cos(yaw), np.sin(yaw)
+    return np.column_stack(
+        [
+            sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy,
+            cr * cp * cy + sr * sp * sy,
+        ]
+    )
 
 
 def write_tum(path, times, poses, *, precision: int = 6) -> None:
