@@ -15,7 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ladar_core import __version__
+from ladar_core import __version__, datasets
+from ladar_core.frames import relative, wrap_angle
+from ladar_core.io import read_carmen
+from ladar_core.matchers import make_matcher
 from ladar_core.open3d_support import cast_rays_open3d, scene_to_open3d
 from ladar_core.raycast import cast_ray_reference, cast_rays
 from ladar_core.raycast3d import beam_directions, cast_rays_3d
@@ -112,6 +115,110 @@ def bench_raycast_3d(quick: bool) -> dict:
     }
 
 
+MATCHER_CASES = {
+    "thesis (filter 0)": ("thesis", {}),
+    "thesis (filter 15)": ("thesis", {"filter_setting": 15}),
+    "histogram (no refinement)": ("histogram", {"refine": False}),
+    "histogram": ("histogram", {}),
+    "icp point-to-plane": ("icp", {}),
+    "icp point-to-point": ("icp-point", {}),
+}
+
+
+def _simulated_pairs(n_pairs: int):
+    """Consecutive scans of a 10 Hz run of the ant-loop in the ANT-like room, 2 cm noise, each
+    scan taken in an instant (a matcher benchmark, not one of in-scan motion)."""
+    loop = builtin_trajectory("ant-loop")
+    run = simulate_run(
+        builtin_scene("ant"),
+        loop,
+        get_sensor("ld-oem-1000"),
+        noise_sigma=0.02,
+        rng=np.random.default_rng(2011),
+        in_scan_motion=False,
+    )
+    truth = relative(run.truth.poses[:-1], run.truth.poses[1:])
+    count = min(n_pairs, len(run.scans) - 1)
+    return [(run.scans[k], run.scans[k + 1]) for k in range(count)], truth[:count]
+
+
+def _intel_pairs(n_pairs: int):
+    path = datasets.find("radish/intel.clf.bz2")
+    if path is None:
+        return []
+    scans = read_carmen(path).scans
+    start = 1000
+    return [(scans[k], scans[k + 1]) for k in range(start, start + n_pairs)]
+
+
+def _time_pairs(matcher, pairs):
+    seconds, results = [], []
+    for reference, current in pairs:
+        matcher.clear_cache()
+        start = time.perf_counter()
+        results.append(matcher.match(reference, current))
+        seconds.append(time.perf_counter() - start)
+    return float(np.median(seconds)), results
+
+
+def bench_matchers(quick: bool) -> dict:
+    n_pairs = 100 if quick else 500
+    sim_pairs, truth = _simulated_pairs(n_pairs)
+    intel = _intel_pairs(n_pairs)
+    rows = {}
+    for label, (name, settings) in MATCHER_CASES.items():
+        matcher = make_matcher(name, **settings)
+        sim_s, sim_results = _time_pairs(matcher, sim_pairs)
+        usable = np.array([r.usable for r in sim_results])
+        poses = np.array([r.pose for r in sim_results])
+        error = poses - truth
+        translation = np.hypot(error[:, 0], error[:, 1])[usable]
+        rotation = np.degrees(np.abs(wrap_angle(error[:, 2][usable])))
+        row = {
+            "sim_median_ms": 1e3 * sim_s,
+            "sim_unusable": int((~usable).sum()),
+            "sim_translation_error_mm_median": 1e3 * float(np.median(translation)),
+            "sim_translation_error_mm_p95": 1e3 * float(np.percentile(translation, 95)),
+            "sim_rotation_error_deg_median": float(np.median(rotation)),
+            "sim_rotation_error_deg_p95": float(np.percentile(rotation, 95)),
+        }
+        if intel:
+            intel_s, intel_results = _time_pairs(matcher, intel)
+            row["intel_median_ms"] = 1e3 * intel_s
+            row["intel_unusable"] = sum(not r.usable for r in intel_results)
+        rows[label] = row
+    icp = rows["icp point-to-plane"]
+    for row in rows.values():
+        row["sim_ratio_to_icp"] = row["sim_median_ms"] / icp["sim_median_ms"]
+        if "intel_median_ms" in row:
+            row["intel_ratio_to_icp"] = row["intel_median_ms"] / icp["intel_median_ms"]
+    return {
+        "case": f"match {len(sim_pairs)} simulated pairs (360 deg, 0.5 deg, 2 cm) and "
+        f"{len(intel)} Intel pairs (180 deg, 1 deg), per pair from scratch",
+        "pairs": {"simulated": len(sim_pairs), "intel": len(intel)},
+        "matchers": rows,
+        "goals": {"thesis_ms": 0.5, "histogram_ms": 1.0, "speedup_over_icp": 3.0},
+    }
+
+
+def _print_matchers(case: dict) -> None:
+    print(case["case"])
+    print(
+        f"  {'matcher':<26} {'sim ms':>7} {'x ICP':>6} {'Intel ms':>9} {'x ICP':>6} "
+        f"{'err mm':>7} {'p95 mm':>7} {'err deg':>8} {'p95 deg':>8} {'unusable':>8}"
+    )
+    for label, row in case["matchers"].items():
+        print(
+            f"  {label:<26} {row['sim_median_ms']:>7.3f} {row['sim_ratio_to_icp']:>6.2f} "
+            f"{row.get('intel_median_ms', float('nan')):>9.3f} "
+            f"{row.get('intel_ratio_to_icp', float('nan')):>6.2f} "
+            f"{row['sim_translation_error_mm_median']:>7.2f} "
+            f"{row['sim_translation_error_mm_p95']:>7.2f} "
+            f"{row['sim_rotation_error_deg_median']:>8.4f} "
+            f"{row['sim_rotation_error_deg_p95']:>8.4f} {row['sim_unusable']:>8d}"
+        )
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--output", type=Path, default=Path("build/bench.json"))
@@ -122,12 +229,14 @@ def main(argv=None) -> int:
         bench_simulate_run(args.quick),
         bench_raycast_3d(args.quick),
     ]
+    matchers = bench_matchers(args.quick)
     report = {
         "ladar_core": __version__,
         "python": platform.python_version(),
         "numpy": np.__version__,
         "machine": platform.machine(),
         "cases": cases,
+        "matchers": matchers,
     }
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(json.dumps(report, indent=2) + "\n")
@@ -145,6 +254,7 @@ def main(argv=None) -> int:
                 f"{case['baseline_median_ms']:.3f} ms; {case['ratio_to_open3d_one_thread']:.2f}x "
                 f"its time on one thread: {case['open3d_one_thread_median_ms']:.3f} ms"
             )
+    _print_matchers(matchers)
     print(f"written to {args.output}")
     return 0
 

@@ -1,11 +1,24 @@
 """ladar_core: 2D position and heading from a line-scanning laser radar.
 
 The package behind the ladar-book (a reproduction of Christel, AFIT 2011): a scan simulator,
-the histogram-correlation estimator, a line extractor, and their I/O. Modules, in the order data
-flows through them: :mod:`~ladar_core.scene`, :mod:`~ladar_core.sensors`,
-:mod:`~ladar_core.raycast`, :mod:`~ladar_core.trajectory`, :mod:`~ladar_core.simulate`,
-:mod:`~ladar_core.scan`, :mod:`~ladar_core.io`, :mod:`~ladar_core.datasets`; conventions
-are in :mod:`~ladar_core.frames`.
+the histogram-correlation estimators, and their I/O. Modules, in the order data flows through
+them:
+
+* environments and sensors: :mod:`~ladar_core.scene` (2D), :mod:`~ladar_core.scene3d`,
+  :mod:`~ladar_core.sensors`;
+* motion: :mod:`~ladar_core.trajectory`, :mod:`~ladar_core.quadrotor` (flight profiles 1–4);
+* simulation: :mod:`~ladar_core.raycast`, :mod:`~ladar_core.raycast3d`,
+  :mod:`~ladar_core.simulate`, giving :mod:`~ladar_core.scan` objects;
+* preparing scans: :mod:`~ladar_core.filters` (the thesis's smoothing),
+  :mod:`~ladar_core.attitude` (levelling tilted scans), :mod:`~ladar_core.deskew` (in-scan
+  motion);
+* estimation: :mod:`~ladar_core.matchers` (thesis-exact and improved histogram correlation,
+  Open3D ICP), :mod:`~ladar_core.odometry`;
+* files and data: :mod:`~ladar_core.io`, :mod:`~ladar_core.datasets`;
+* analysis: :mod:`~ladar_core.noise`, :mod:`~ladar_core.results`, :mod:`~ladar_core.plotting`.
+
+Conventions (frames, angles, poses) are stated once in :mod:`~ladar_core.frames`. Open3D is
+imported only by :mod:`~ladar_core.open3d_support`, lazily.
 """
 
 from importlib.metadata import PackageNotFoundError, version

@@ -161,6 +161,10 @@ class Matcher(abc.ABC):
             cache.popitem(last=False)
         return value
 
+    def clear_cache(self) -> None:
+        """Forget the prepared scans (for timing a match from scratch)."""
+        self.__dict__.pop("_prepared_cache", None)
+
     def __getstate__(self):
         state = self.__dict__.copy()
         state.pop("_prepared_cache", None)

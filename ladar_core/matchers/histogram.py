@@ -107,7 +107,7 @@ class HistogramConfig:
     max_extent: float = 0.5
     min_linearity: float = 0.8
     refine: bool = True
-    refine_iterations: int = 15
+    refine_iterations: int = 4
     refine_gate: float = 0.3
     min_gate: float = 0.05
     max_normal_angle_deg: float = 30.0
@@ -164,6 +164,11 @@ class HistogramMatcher(Matcher):
         self._distance_kernel = gaussian_spectrum(
             self._distance_bins, cfg.distance_smoothing / cfg.distance_bin
         )
+        self._fold_kernel = gaussian_spectrum(
+            self._angle_bins // 4, 4.0 * cfg.angle_smoothing_deg / cfg.angle_bin_deg
+        )
+        shifts = np.arange(self._distance_bins) * cfg.distance_bin
+        self._shifts = np.where(shifts >= cfg.window / 2, shifts - cfg.window, shifts)
 
     def __repr__(self) -> str:
         return f"HistogramMatcher({self.config})"
@@ -277,9 +282,7 @@ class HistogramMatcher(Matcher):
         """Main wall direction alpha of the reference, radians in [-pi/4, pi/4)."""
         folded = ref.folded
         n = folded.size
-        spectrum = np.fft.rfft(folded) * gaussian_spectrum(
-            n, 4.0 * self.config.angle_smoothing_deg / self.config.angle_bin_deg
-        )
+        spectrum = np.fft.rfft(folded) * self._fold_kernel
         smooth = np.fft.irfft(spectrum, n)
         k = int(np.argmax(smooth))
         offset = parabolic_offset(smooth[(k - 1) % n], smooth[k], smooth[(k + 1) % n])
@@ -293,8 +296,7 @@ class HistogramMatcher(Matcher):
         cur_direction = cur.geometry.direction + psi
         tolerance = math.cos(math.radians(90.0 - cfg.across_tolerance_deg))
         n = self._distance_bins
-        shifts = np.arange(n) * cfg.distance_bin
-        shifts = np.where(shifts >= cfg.window / 2, shifts - cfg.window, shifts)
+        shifts = self._shifts
         aligned = np.zeros(2)
         info: dict = {"degenerate_aligned": [False, False]}
         for i, axis_angle in enumerate((alpha, alpha + math.pi / 2)):
