@@ -41,18 +41,32 @@ def soft_circular_histogram(values, period: float, bins: int, weights=None) -> n
     between them in proportion to its closeness, so the histogram (and its correlation) moves
     continuously with the values and a correlation peak can be located to a fraction of a bin.
 
+    Parameters
+    ----------
+    values : array_like, shape (m,) or (rows, m)
+        Several rows give one histogram each, computed together.
+    period : float
+    bins : int
+    weights : array_like, same shape as ``values``, optional
+
     Returns
     -------
-    numpy.ndarray, shape (bins,)
+    numpy.ndarray, shape (bins,) or (rows, bins)
     """
-    position = np.mod(values, period) * (bins / period)
+    values = np.asarray(values, dtype=float)
+    rows = values.reshape(-1, values.shape[-1]) if values.ndim else values.reshape(1, 1)
+    position = np.mod(rows, period) * (bins / period)
     lower = np.floor(position)
     frac = position - lower
+    offset = (np.arange(rows.shape[0]) * bins)[:, None]
     lower = lower.astype(np.intp) % bins
-    w = np.ones_like(frac) if weights is None else np.asarray(weights, dtype=float)
-    hist = np.bincount(lower, weights=w * (1.0 - frac), minlength=bins)
-    hist += np.bincount((lower + 1) % bins, weights=w * frac, minlength=bins)
-    return hist
+    upper = (lower + 1) % bins + offset
+    lower += offset
+    w = np.ones_like(frac) if weights is None else np.asarray(weights, float).reshape(rows.shape)
+    total = rows.shape[0] * bins
+    hist = np.bincount(lower.ravel(), weights=(w * (1.0 - frac)).ravel(), minlength=total)
+    hist += np.bincount(upper.ravel(), weights=(w * frac).ravel(), minlength=total)
+    return hist if values.ndim <= 1 else hist.reshape(rows.shape[0], bins)
 
 
 def gaussian_spectrum(bins: int, sigma_bins: float) -> np.ndarray:

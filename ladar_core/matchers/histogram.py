@@ -86,7 +86,11 @@ class HistogramConfig:
         Correspondences whose local lines differ by more than this are rejected.
     min_constraint_share : float
         A translation direction whose information (after the rotation is marginalised) is below
-        this share of the total correspondence weight is degenerate.
+        this share of the total correspondence weight, and ...
+    min_direction_support : float
+        ... that fewer than this (summed weight) of correspondences face (normal within 60 deg of
+        the direction), is degenerate: flagged, infinite in the covariance, and held at the
+        prior.
     min_inlier_share : float
         Fewest correspondences, as a share of the current scan's line points, for a usable match.
         With refinement the match quality is that share (the overlap of the two scans); without,
@@ -107,11 +111,12 @@ class HistogramConfig:
     max_extent: float = 0.5
     min_linearity: float = 0.8
     refine: bool = True
-    refine_iterations: int = 4
+    refine_iterations: int = 10
     refine_gate: float = 0.3
     min_gate: float = 0.05
     max_normal_angle_deg: float = 30.0
     min_constraint_share: float = 0.01
+    min_direction_support: float = 3.0
     min_inlier_share: float = 0.25
 
     def __post_init__(self):
@@ -290,46 +295,50 @@ class HistogramMatcher(Matcher):
         return alpha - math.pi / 2 if alpha >= math.pi / 4 else alpha
 
     def _translation(self, ref, cur, psi, alpha, prior_xy, half_width):
+        """Translation along the main direction (u) and across it (v), both axes at once."""
         cfg = self.config
         c, s = math.cos(psi), math.sin(psi)
         cur_points = cur.geometry.points @ np.array([[c, s], [-s, c]])
-        cur_direction = cur.geometry.direction + psi
+        ca, sa = math.cos(alpha), math.sin(alpha)
+        axes = np.array([[ca, sa], [-sa, ca]])
         tolerance = math.cos(math.radians(90.0 - cfg.across_tolerance_deg))
+
+        def across(geometry, turn):
+            # A wall across u runs along v: |sin(direction - alpha)| is large; across v, |cos|.
+            relative_direction = geometry.direction + turn - alpha
+            masks = np.stack(
+                [np.abs(np.sin(relative_direction)), np.abs(np.cos(relative_direction))]
+            )
+            return geometry.weight * (masks >= tolerance)
+
+        w_ref, w_cur = across(ref.geometry, 0.0), across(cur.geometry, psi)
         n = self._distance_bins
-        shifts = self._shifts
+        h_ref = soft_circular_histogram(axes @ ref.geometry.points.T, cfg.window, n, w_ref)
+        h_cur = soft_circular_histogram(axes @ cur_points.T, cfg.window, n, w_cur)
+        spectrum = np.fft.rfft(h_ref, axis=1) * np.conj(np.fft.rfft(h_cur, axis=1))
+        curves = np.fft.irfft(spectrum * self._distance_kernel, n, axis=1)
+        support = np.minimum(w_ref.sum(axis=1), w_cur.sum(axis=1))
+        expected = axes @ prior_xy
+        deviation = (
+            np.mod(self._shifts[None, :] - expected[:, None] + cfg.window / 2, cfg.window)
+            - cfg.window / 2
+        )
+        best = np.argmax(np.where(np.abs(deviation) <= half_width, curves, -np.inf), axis=1)
         aligned = np.zeros(2)
         info: dict = {"degenerate_aligned": [False, False]}
-        for i, axis_angle in enumerate((alpha, alpha + math.pi / 2)):
-            axis = np.array([math.cos(axis_angle), math.sin(axis_angle)])
-            expected = float(prior_xy @ axis)
-            w_ref = ref.geometry.weight * (
-                np.abs(np.sin(ref.geometry.direction - axis_angle)) >= tolerance
-            )
-            w_cur = cur.geometry.weight * (np.abs(np.sin(cur_direction - axis_angle)) >= tolerance)
-            support = min(w_ref.sum(), w_cur.sum())
-            h_ref = soft_circular_histogram(ref.geometry.points @ axis, cfg.window, n, w_ref)
-            h_cur = soft_circular_histogram(cur_points @ axis, cfg.window, n, w_cur)
-            curve = np.fft.irfft(
-                np.fft.rfft(h_ref) * np.conj(np.fft.rfft(h_cur)) * self._distance_kernel, n
-            )
-            label = "u" if i == 0 else "v"
-            info[f"{label}_histograms"] = (h_ref, h_cur)
-            info[f"{label}_correlation"] = curve
-            info[f"{label}_support"] = support
-            if support < cfg.min_axis_support:
+        for i, label in enumerate("uv"):
+            info[f"{label}_histograms"] = (h_ref[i], h_cur[i])
+            info[f"{label}_correlation"] = curves[i]
+            info[f"{label}_support"] = float(support[i])
+            if support[i] < cfg.min_axis_support:
                 info["degenerate_aligned"][i] = True
-                aligned[i] = expected
+                aligned[i] = expected[i]
                 continue
-            deviation = np.mod(shifts - expected + cfg.window / 2, cfg.window) - cfg.window / 2
-            allowed = np.abs(deviation) <= half_width
-            k = int(np.argmax(np.where(allowed, curve, -np.inf)))
+            k, curve = int(best[i]), curves[i]
             offset = parabolic_offset(curve[(k - 1) % n], curve[k], curve[(k + 1) % n])
-            aligned[i] = expected + deviation[k] + offset * cfg.distance_bin
+            aligned[i] = expected[i] + deviation[i, k] + offset * cfg.distance_bin
         info["aligned_translation"] = aligned
-        ca, sa = math.cos(alpha), math.sin(alpha)
-        translation = np.array(
-            [ca * aligned[0] - sa * aligned[1], sa * aligned[0] + ca * aligned[1]]
-        )
+        translation = axes.T @ aligned
         return translation, info
 
     def _refine(self, ref: _Prepared, cur: _Prepared, seed: np.ndarray, prior_pose: np.ndarray):
@@ -408,7 +417,14 @@ class HistogramMatcher(Matcher):
             hessian[2, 2], 1e-12
         )
         eigenvalues, eigenvectors = np.linalg.eigh(schur)
-        weak = eigenvalues < cfg.min_constraint_share * total
+        # A direction is unconstrained when its information is a negligible share of the total
+        # and no correspondence faces it: the slight tilt of noisy normals along a hallway's
+        # walls adds up to a little information that is noise, not a measurement.
+        facing = np.abs(np.outer(eigenvectors[0], nx) + np.outer(eigenvectors[1], ny)) >= 0.5
+        support = facing.astype(float) @ robust
+        weak = (eigenvalues < cfg.min_constraint_share * total) & (
+            support < cfg.min_direction_support
+        )
         degenerate = [False, False]
         for value_is_weak, vector in zip(weak, eigenvectors.T, strict=True):
             if value_is_weak:
@@ -432,6 +448,7 @@ class HistogramMatcher(Matcher):
                 "refine_inliers": n_ok,
                 "refine_sigma": math.sqrt(sigma2),
                 "information_eigenvalues": eigenvalues / max(total, 1e-12),
+                "direction_support": support,
             },
         )
         return out
