@@ -178,7 +178,7 @@ def _cmd_odometry(args) -> int:
     matcher = make_matcher(args.method, **settings)
     thesis = args.method == "thesis"
     config = OdometryConfig(
-        rate=args.rate, keyframes=not thesis, predict=not thesis, deskew_passes=0 if thesis else 1
+        rate=args.rate, keyframes=not thesis, predict=not thesis, deskew_passes=0 if thesis else 2
     )
     from tqdm import tqdm
 

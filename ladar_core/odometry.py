@@ -80,7 +80,7 @@ class OdometryConfig:
     keyframe_quality: float = 0.3
     predict: bool = True
     rotation_window_deg: float | None = None
-    deskew_passes: int = 1
+    deskew_passes: int = 2
 
     def __post_init__(self):
         if self.stride is not None and self.rate is not None:

@@ -368,16 +368,17 @@ class HistogramMatcher(Matcher):
             bearing = np.arctan2(my, mx)
             if geo_r.closed:
                 bearing = bearings[0] + np.mod(bearing - bearings[0], TWO_PI)
+            # The reference point nearest in bearing: one of the two beams around the bearing.
             j = np.searchsorted(bearings, bearing)
             lo = np.clip(j - 1, 0, m - 1)
             hi = j % m if geo_r.closed else np.minimum(j, m - 1)
-            d_lo = (mx - rx[lo]) ** 2 + (my - ry[lo]) ** 2
-            d_hi = (mx - rx[hi]) ** 2 + (my - ry[hi]) ** 2
-            closer = d_hi < d_lo
-            match = np.where(closer, hi, lo)
-            distance2 = np.where(closer, d_hi, d_lo)
+            gap_hi = np.mod(bearings[hi] - bearing, TWO_PI)
+            gap_lo = np.mod(bearing - bearings[lo], TWO_PI)
+            match = np.where(gap_hi < gap_lo, hi, lo)
+            qx, qy_ = rx[match], ry[match]
+            distance2 = (mx - qx) ** 2 + (my - qy_) ** 2
             nx, ny = rnx[match], rny[match]
-            residual = nx * (mx - rx[match]) + ny * (my - ry[match])
+            residual = nx * (mx - qx) + ny * (my - qy_)
             normal_agreement = np.abs(nx * (c * snx - s * sny) + ny * (s * snx + c * sny))
             wm = rw[match]
             ok = (wm > 0) & (distance2 < gate * gate) & (normal_agreement >= cos_normal)
