@@ -73,7 +73,11 @@ def import_open3d():
     except OSError as exc:
         raise Open3DUnavailableError(f"could not load libusb-package's libusb: {exc}") from exc
     try:
-        return importlib.import_module("open3d")
+        # Open3D announces its Jupyter visualiser on import; the book does not use it.
+        with contextlib.redirect_stdout(io.StringIO()):
+            o3d = importlib.import_module("open3d")
+        o3d.utility.set_verbosity_level(o3d.utility.VerbosityLevel.Error)
+        return o3d
     except ImportError as exc:
         raise Open3DUnavailableError(
             f"open3d could not be imported ({exc}); install the extra with "

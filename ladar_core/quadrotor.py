@@ -64,7 +64,7 @@ from scipy.ndimage import gaussian_filter1d
 from .frames import check_attitudes, nav_from_body_dcm
 from .io.errors import FileFormatError, numbered_lines, open_text
 from .scene import Scene2D, builtin_scene
-from .trajectory import Trajectory3D
+from .trajectory import TimeSpan, Trajectory3D
 
 __all__ = [
     "COMMAND_COLUMNS",
@@ -529,7 +529,7 @@ def _check_position(position, name: str) -> np.ndarray:
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
-class CommandSeries:
+class CommandSeries(TimeSpan):
     """A time series of attitude and thrust commands, held from each time stamp to the next.
 
     Parameters
@@ -593,24 +593,6 @@ class CommandSeries:
         object.__setattr__(self, "thrust", thrust)
         object.__setattr__(self, "initial_position", position)
         object.__setattr__(self, "initial_yaw", float(self.initial_yaw))
-
-    def __len__(self) -> int:
-        return self.times.size
-
-    @property
-    def start(self) -> float:
-        """First time stamp, seconds."""
-        return float(self.times[0])
-
-    @property
-    def end(self) -> float:
-        """Last time stamp, seconds."""
-        return float(self.times[-1])
-
-    @property
-    def duration(self) -> float:
-        """Seconds from the first to the last command."""
-        return self.end - self.start
 
     def index_at(self, times) -> np.ndarray:
         """Index of the command in force at ``times`` (the last one issued at or before).

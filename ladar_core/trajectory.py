@@ -31,6 +31,7 @@ from .frames import check_attitudes, check_poses, wrap_angle
 
 __all__ = [
     "BUILTIN_TRAJECTORIES",
+    "TimeSpan",
     "Trajectory2D",
     "Trajectory3D",
     "builtin_trajectory",
@@ -41,8 +42,32 @@ __all__ = [
 _TIME_TOLERANCE = 1e-9
 
 
+class TimeSpan:
+    """Length and time span of anything with strictly increasing ``times`` (seconds)."""
+
+    times: np.ndarray
+
+    def __len__(self) -> int:
+        return self.times.size
+
+    @property
+    def start(self) -> float:
+        """First time stamp, seconds."""
+        return float(self.times[0])
+
+    @property
+    def end(self) -> float:
+        """Last time stamp, seconds."""
+        return float(self.times[-1])
+
+    @property
+    def duration(self) -> float:
+        """Seconds from the first to the last time stamp."""
+        return self.end - self.start
+
+
 @dataclasses.dataclass(frozen=True, eq=False)
-class Trajectory2D:
+class Trajectory2D(TimeSpan):
     """Vehicle poses at strictly increasing times.
 
     Parameters
@@ -85,24 +110,6 @@ class Trajectory2D:
             arr.setflags(write=False)
         object.__setattr__(self, "times", times)
         object.__setattr__(self, "poses", poses)
-
-    def __len__(self) -> int:
-        return self.times.size
-
-    @property
-    def start(self) -> float:
-        """First time stamp, seconds."""
-        return float(self.times[0])
-
-    @property
-    def end(self) -> float:
-        """Last time stamp, seconds."""
-        return float(self.times[-1])
-
-    @property
-    def duration(self) -> float:
-        """Seconds from the first to the last pose."""
-        return self.end - self.start
 
     @property
     def path_length(self) -> float:
@@ -153,7 +160,7 @@ class Trajectory2D:
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
-class Trajectory3D:
+class Trajectory3D(TimeSpan):
     """Vehicle positions and attitudes at strictly increasing times (a flying vehicle).
 
     Parameters
@@ -193,24 +200,6 @@ class Trajectory3D:
         object.__setattr__(self, "times", planar.times)
         object.__setattr__(self, "positions", positions)
         object.__setattr__(self, "attitudes", attitudes)
-
-    def __len__(self) -> int:
-        return self.times.size
-
-    @property
-    def start(self) -> float:
-        """First time stamp, seconds."""
-        return float(self.times[0])
-
-    @property
-    def end(self) -> float:
-        """Last time stamp, seconds."""
-        return float(self.times[-1])
-
-    @property
-    def duration(self) -> float:
-        """Seconds from the first to the last sample."""
-        return self.end - self.start
 
     def to_2d(self) -> Trajectory2D:
         """The planar projection: ``(x, y, yaw)``."""

@@ -184,8 +184,16 @@ class ThesisHistogramMatcher(Matcher):
         aligned_translation = np.array(shifts)
         translation = rotation_2d(alpha) @ aligned_translation
         diagnostics["aligned_translation"] = aligned_translation
-        second = np.partition(rotation_curve, -2)[-2]
-        quality = float(1.0 - second / rotation_curve[k]) if rotation_curve[k] > 0 else 0.0
+        # Quality: how far the peak stands above the best rival outside its own lobe (1 deg).
+        lobe = round(1.0 / cfg.angle_bin_deg)
+        distance = np.abs(
+            (np.arange(rotation_curve.size) - k + cfg.angle_bins // 2) % cfg.angle_bins
+            - cfg.angle_bins // 2
+        )
+        second = rotation_curve[distance > lobe].max()
+        quality = (
+            float(1.0 - max(second, 0.0) / rotation_curve[k]) if rotation_curve[k] > 0 else 0.0
+        )
         return MatchResult(
             pose=np.array([translation[0], translation[1], theta]),
             usable=True,
