@@ -14,11 +14,13 @@ importing Open3D, so the dynamic linker finds it without root or a system packag
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import ctypes.util
 import dataclasses
 import functools
 import importlib
+import io
 import math
 
 import numpy as np
