@@ -1,0 +1,146 @@
+"""Chapter 3 runs headless in quick mode and records the right numbers."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+MATCHERS = ("thesis_f0", "thesis_f15", "improved_norefine", "improved", "icp_plane", "icp_point")
+
+
+@pytest.fixture(scope="module")
+def results(executed):
+    return executed("03_histogram_method")
+
+
+@pytest.mark.notebook
+def test_chapter_03_records_quick_mode(results):
+    assert results["quick"] is True
+    assert results["seed"] == 2011
+    assert results["accuracy"]["pairs"] == 30
+    assert results["pair_noise_draws"]["draws"] == 30
+
+
+@pytest.mark.notebook
+def test_pair_has_the_thesis_motion(results):
+    pair = results["pair"]
+    np.testing.assert_allclose(pair["truth"], [0.10, 0.56, math.radians(-4.1)], atol=1e-12)
+    # The main direction of a scan taken 20 deg off the walls, and the truth in that frame.
+    assert pair["thesis_f15_alpha_deg"] == pytest.approx(-20.0, abs=0.3)
+    np.testing.assert_allclose(pair["truth_aligned_cm"], [-9.8, 56.0], atol=0.3)
+    np.testing.assert_allclose(pair["thesis_f15_aligned_translation_cm"], [-10, 56], atol=2)
+
+
+@pytest.mark.notebook
+def test_pair_errors(results):
+    methods = results["pair"]["methods"]
+    assert set(methods) == {"thesis_f0", "thesis_f15", "improved_norefine", "improved"}
+    assert all(m["usable"] for m in methods.values())
+    improved = methods["improved"]
+    assert improved["error_translation_cm"] < 1.0
+    assert abs(improved["error_heading_deg"]) < 0.1
+    thesis = methods["thesis_f15"]
+    assert thesis["error_translation_cm"] < 3.0  # a few 1 cm bins
+    assert abs(thesis["error_heading_deg"]) < 0.35  # a few 0.1 deg bins
+    # The thesis quantizes to its bins: 1 cm for the translation (in the aligned frame), 0.1 deg.
+    psi_bins = math.degrees(thesis["pose"][2]) / 0.1
+    assert psi_bins == pytest.approx(round(psi_bins), abs=1e-6)
+    # Refinement helps on this pair.
+    assert improved["error_translation_cm"] < methods["improved_norefine"]["error_translation_cm"]
+
+
+@pytest.mark.notebook
+def test_filter_makes_the_rotation_reliable(results):
+    draws = results["pair_noise_draws"]
+    n = draws["draws"]
+    # Unfiltered, the rotation is decided by the noise; filtered, it mostly lands on its bin.
+    assert draws["thesis_f0"]["rotation_off_over_1_bin"] > 0.4 * n
+    assert draws["thesis_f15"]["rotation_off_over_1_bin"] < 0.4 * n
+    assert (
+        draws["thesis_f15"]["rotation_off_over_1_bin"]
+        < draws["thesis_f0"]["rotation_off_over_1_bin"] / 2
+    )
+    assert draws["improved"]["rotation_off_over_1_bin"] == 0
+    assert draws["improved"]["unusable"] == 0
+    assert draws["improved"]["translation_median_cm"] < 0.5
+    assert (
+        draws["thesis_f15"]["translation_median_cm"] < draws["thesis_f0"]["translation_median_cm"]
+    )
+
+
+@pytest.mark.notebook
+def test_peak_counts_against_the_thesis(results):
+    peaks = results["peak_counts"]
+    assert peaks["thesis"] == {"0": 3, "15": [15, 20]}
+    at_2cm = peaks["noise_2cm"]
+    assert set(at_2cm) == {"0", "5", "10", "15", "20"}
+    for row in at_2cm.values():
+        assert row["min"] <= row["mean"] <= row["max"]
+    # "the maximum value in any bin was 3": a raw scan's directions are spread thin.
+    assert 2 <= at_2cm["0"]["min"] and at_2cm["0"]["max"] <= 5
+    # Filter 15 raises the peak clearly, to the order of the thesis's 15-20.
+    assert at_2cm["15"]["mean"] > 2.5 * at_2cm["0"]["mean"]
+    assert 8 < at_2cm["15"]["mean"] < 25
+    assert at_2cm["5"]["mean"] < at_2cm["15"]["mean"]
+    # Less noise, taller peaks (the thesis's real scanner: 0.91 cm).
+    assert peaks["noise_0.91cm"]["15"]["mean"] > at_2cm["15"]["mean"]
+
+
+@pytest.mark.notebook
+def test_filter_effects(results):
+    effect = results["filter_effect"]
+    rms = effect["near_wall_rms_cm"]
+    assert 1.5 < rms["measured"] < 2.5  # 2 cm noise seen almost head-on
+    assert rms["filtered"] < rms["measured"] / 2.5  # averaging 15 points
+    off = effect["corner_pole_max_offset_cm"]
+    assert off["measured"] < 8  # raw points stay within the noise of some surface
+    assert off["filtered"] > 20  # filtered ones are dragged between the pole and the walls
+    assert effect["corner_pole_points_over_10cm"]["filtered"] > 5
+
+
+@pytest.mark.notebook
+def test_pitfalls(results):
+    pitfalls = results["pitfalls"]
+    n = pitfalls["draws"]
+    for case in ("square", "narrow"):
+        for matcher in ("thesis_f15", "improved"):
+            assert sum(pitfalls[case][matcher].values()) == n
+        assert pitfalls[case]["improved"]["right"] == n
+    assert pitfalls["square"]["thesis_f15"]["rotation_90k"] > 0.3 * n
+    assert pitfalls["narrow"]["thesis_f15"]["translation_2m"] > 0.05 * n
+
+
+@pytest.mark.notebook
+def test_accuracy_over_random_pairs(results):
+    acc = results["accuracy"]
+    assert set(MATCHERS) <= set(acc)
+    improved = acc["improved"]
+    assert improved["unusable"] == 0
+    assert improved["translation_median_cm"] < 0.4
+    assert improved["rotation_median_deg"] < 0.03
+    assert improved["translation_max_cm"] < 2
+    assert acc["icp_plane"]["translation_median_cm"] < 0.5
+    thesis = acc["thesis_f15"]
+    assert thesis["translation_median_cm"] < 1.5
+    assert 0.02 < thesis["rotation_median_deg"] < 0.2  # about its 0.1 deg bin
+    # Unfiltered, the thesis-exact matcher is far worse, in the middle and in the tail.
+    assert acc["thesis_f0"]["rotation_median_deg"] > 3 * thesis["rotation_median_deg"]
+    assert acc["thesis_f0"]["translation_p95_cm"] > 5 * thesis["translation_p95_cm"]
+    for key in MATCHERS:
+        row = acc[key]
+        assert (
+            row["translation_median_cm"] <= row["translation_p95_cm"] <= row["translation_max_cm"]
+        )
+
+
+@pytest.mark.notebook
+def test_timing(results):
+    timing = results["timing_ms"]
+    assert set(timing) == set(MATCHERS)
+    assert all(0 < t < 100 for t in timing.values())  # each well inside a 10 Hz update
+    ratios = results["timing_ratio_to_icp"]
+    assert ratios["icp_plane"] == pytest.approx(1.0)
+    for key in MATCHERS:
+        assert ratios[key] == pytest.approx(timing[key] / timing["icp_plane"])
