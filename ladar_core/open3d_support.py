@@ -21,6 +21,7 @@ import dataclasses
 import functools
 import importlib
 import io
+import os
 import math
 
 import numpy as np
@@ -75,7 +76,8 @@ def import_open3d():
     except OSError as exc:
         raise Open3DUnavailableError(f"could not load libusb-package's libusb: {exc}") from exc
     try:
-        # Open3D announces its Jupyter visualiser on import; the book does not use it.
+        # Open3D starts and announces a Jupyter web visualiser on import; the book uses none.
+        os.environ.setdefault("OPEN3D_DISABLE_WEB_VISUALIZER", "true")
         with contextlib.redirect_stdout(io.StringIO()):
             o3d = importlib.import_module("open3d")
         o3d.utility.set_verbosity_level(o3d.utility.VerbosityLevel.Error)
