@@ -21,8 +21,8 @@ import dataclasses
 import functools
 import importlib
 import io
-import os
 import math
+import os
 
 import numpy as np
 
