@@ -78,6 +78,8 @@ class HistogramConfig:
         Point-to-line refinement after the histogram step.
     refine_iterations : int
         Most Gauss–Newton iterations.
+    refine_max_points : int
+        The current scan's line points used by the refinement, at most (an even subsample).
     refine_gate : float
         Initial correspondence gate, metres; it shrinks with the residuals to ``min_gate``.
     min_gate : float
@@ -113,6 +115,7 @@ class HistogramConfig:
     refine: bool = True
     refine_iterations: int = 10
     refine_gate: float = 0.3
+    refine_max_points: int = 1000
     min_gate: float = 0.05
     max_normal_angle_deg: float = 30.0
     min_constraint_share: float = 0.01
@@ -344,7 +347,9 @@ class HistogramMatcher(Matcher):
     def _refine(self, ref: _Prepared, cur: _Prepared, seed: np.ndarray, prior_pose: np.ndarray):
         cfg = self.config
         geo_r, geo_c = ref.geometry, cur.geometry
-        usable_cur = geo_c.weight > 0
+        usable_cur = np.flatnonzero(geo_c.weight > 0)
+        stride = max(1, -(-usable_cur.size // cfg.refine_max_points))
+        usable_cur = usable_cur[::stride]
         sx, sy = (np.ascontiguousarray(v) for v in geo_c.points[usable_cur].T)
         snx, sny = (np.ascontiguousarray(v) for v in geo_c.normal[usable_cur].T)
         rx, ry = (np.ascontiguousarray(v) for v in geo_r.points.T)
@@ -410,7 +415,7 @@ class HistogramMatcher(Matcher):
             pose[2] = wrap_angle(pose[2])
             history.append(pose.copy())
             gate = max(cfg.min_gate, min(gate, 6.0 * scale + 0.01))
-            if math.hypot(delta[0], delta[1]) < 1e-5 and abs(delta[2]) < 1e-6:
+            if math.hypot(delta[0], delta[1]) < 3e-4 and abs(delta[2]) < 3e-5:
                 converged = True
                 break
         sigma2 = float(robust @ residual**2 / max(total, 1e-12))
