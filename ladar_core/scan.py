@@ -142,12 +142,12 @@ class Scan:
         """Number of usable returns."""
         return int(np.count_nonzero(self.valid))
 
-    @property
+    @functools.cached_property
     def angular_resolution(self) -> float:
         """Median angle between consecutive beams, radians (NaN for fewer than two beams)."""
         return float(np.median(np.diff(self.angles))) if len(self) > 1 else math.nan
 
-    @property
+    @functools.cached_property
     def is_full_turn(self) -> bool:
         """True when the beams close a whole revolution (the last beam neighbours the first)."""
         if len(self) < 2:

@@ -63,13 +63,21 @@ def split_runs(points: np.ndarray, bearings: np.ndarray, *, gap_factor: float, m
     numpy.ndarray, shape (m,)
         Stretch index per point.
     """
+    return _runs(points, bearings, _steps(points), gap_factor, min_gap)
+
+
+def _steps(points: np.ndarray) -> np.ndarray:
+    """Distances between consecutive points, shape (m - 1,)."""
+    return np.hypot(np.diff(points[:, 0]), np.diff(points[:, 1]))
+
+
+def _runs(points, bearings, steps, gap_factor, min_gap) -> np.ndarray:
     if len(points) == 0:
         return np.zeros(0, dtype=np.intp)
-    step = np.linalg.norm(np.diff(points, axis=0), axis=1)
-    ranges = np.linalg.norm(points, axis=1)
+    ranges = np.hypot(points[:, 0], points[:, 1])
     near = np.minimum(ranges[:-1], ranges[1:])
-    limit = np.maximum(min_gap, gap_factor * near * np.diff(bearings))
-    return np.concatenate([[0], np.cumsum(step > limit)])
+    limit = np.maximum(min_gap, gap_factor * near * np.abs(np.diff(bearings)))
+    return np.concatenate([[0], np.cumsum(steps > limit)])
 
 
 def local_geometry(
@@ -113,7 +121,8 @@ def local_geometry(
     bearings = scan.angles[valid]
     m = len(pts)
     closed = scan.is_full_turn
-    run = split_runs(pts, bearings, gap_factor=gap_factor, min_gap=min_gap)
+    steps = _steps(pts)
+    run = _runs(pts, bearings, steps, gap_factor, min_gap)
     if m == 0:
         empty = np.zeros(0)
         return LocalGeometry(pts, bearings, empty, np.zeros((0, 2)), empty, run, closed)
@@ -121,17 +130,16 @@ def local_geometry(
     # on each side, in the same stretch, within max_extent of arc length. Sums over the ranges
     # come from cumulative sums, so the fits cost O(m) whatever the window.
     index = np.arange(m)
-    steps = np.concatenate([[0.0], np.linalg.norm(np.diff(pts, axis=0), axis=1)])
-    arc = np.cumsum(steps) + run * (2.0 * max_extent + 1.0)
+    arc = np.concatenate([[0.0], np.cumsum(steps)]) + run * (2.0 * max_extent + 1.0)
     lo = np.maximum(np.searchsorted(arc, arc - max_extent, side="left"), index - half_window)
     hi = np.minimum(np.searchsorted(arc, arc + max_extent, side="right"), index + half_window + 1)
     count = hi - lo
-    centre = pts.mean(axis=0)
-    x, y = (pts - centre).T
-    sums = np.zeros((m + 1, 5))
-    np.cumsum(np.column_stack([x, y, x * x, y * y, x * y]), axis=0, out=sums[1:])
-    window = sums[hi] - sums[lo]
-    sx, sy, sxx, syy, sxy = window.T
+    x = pts[:, 0] - pts[:, 0].mean()
+    y = pts[:, 1] - pts[:, 1].mean()
+    moments = np.empty((5, m + 1))
+    moments[:, 0] = 0.0
+    np.cumsum(np.stack([x, y, x * x, y * y, x * y]), axis=1, out=moments[:, 1:])
+    sx, sy, sxx, syy, sxy = moments[:, hi] - moments[:, lo]
     cxx = sxx - sx * sx / count
     cyy = syy - sy * sy / count
     cxy = sxy - sx * sy / count
@@ -140,12 +148,10 @@ def local_geometry(
     spread = np.hypot(0.5 * (cxx - cyy), cxy)
     with np.errstate(invalid="ignore", divide="ignore"):
         linearity = np.where(half_trace > 0, spread / half_trace, 0.0)
-    direction = np.column_stack([np.cos(orientation), np.sin(orientation)])
-    along = pts[hi - 1] - pts[lo]
-    flip = np.sum(direction * along, axis=1) < 0
-    direction[flip] *= -1.0
+    # Orient each line along the scan order (from its first neighbour to its last).
+    forward = np.cos(orientation) * (x[hi - 1] - x[lo]) + np.sin(orientation) * (y[hi - 1] - y[lo])
+    angle = np.mod(orientation + np.where(forward < 0, math.pi, 0.0), 2.0 * math.pi)
     on_line = (count >= min_neighbours) & (linearity >= min_linearity)
-    weight = np.where(on_line, np.clip(linearity, 0.0, 1.0), 0.0)
-    normal = np.column_stack([-direction[:, 1], direction[:, 0]])
-    angle = np.mod(np.arctan2(direction[:, 1], direction[:, 0]), 2.0 * math.pi)
+    weight = np.where(on_line, np.minimum(linearity, 1.0), 0.0)
+    normal = np.column_stack([-np.sin(angle), np.cos(angle)])
     return LocalGeometry(pts, bearings, angle, normal, weight, run, closed)
