@@ -196,6 +196,8 @@ class Matcher(abc.ABC):
         except ValueError as exc:
             return MatchResult.failure(f"invalid prior: {exc}")
         mount_ref, mount_cur = reference.sensor_pose, current.sensor_pose
+        if not (mount_ref.any() or mount_cur.any()):
+            return self.match_points(reference, current, prior)
         sensor_prior = prior
         if prior is not None:
             sensor_prior = dataclasses.replace(

@@ -426,11 +426,12 @@ class HistogramMatcher(Matcher):
         # A direction is unconstrained when its information is a negligible share of the total
         # and no correspondence faces it: the slight tilt of noisy normals along a hallway's
         # walls adds up to a little information that is noise, not a measurement.
-        facing = np.abs(np.outer(eigenvectors[0], nx) + np.outer(eigenvectors[1], ny)) >= 0.5
-        support = facing.astype(float) @ robust
-        weak = (eigenvalues < cfg.min_constraint_share * total) & (
-            support < cfg.min_direction_support
-        )
+        weak = eigenvalues < cfg.min_constraint_share * total
+        support = np.full(2, np.inf)
+        if np.any(weak):
+            facing = np.abs(np.outer(eigenvectors[0], nx) + np.outer(eigenvectors[1], ny)) >= 0.5
+            support = facing.astype(float) @ robust
+            weak &= support < cfg.min_direction_support
         degenerate = [False, False]
         for value_is_weak, vector in zip(weak, eigenvectors.T, strict=True):
             if value_is_weak:
@@ -438,7 +439,7 @@ class HistogramMatcher(Matcher):
                 degenerate[1] |= abs(vector[1]) >= 0.5
                 # Hold the unconstrained direction at the prior, not at what noise made of it.
                 pose[:2] += vector * float(vector @ (prior_pose[:2] - pose[:2]))
-        covariance = sigma2 * np.linalg.pinv(hessian)
+        covariance = sigma2 * (np.linalg.pinv(hessian) if np.any(weak) else np.linalg.inv(hessian))
         for axis, flag in enumerate(degenerate):
             if flag:
                 covariance[axis, :] = np.inf
