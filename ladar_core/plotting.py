@@ -103,7 +103,8 @@ def plot_scan(
         Vehicle pose ``(x, y, psi)`` the scan was taken from (all beams at one pose).
     ax : matplotlib.axes.Axes, optional
     beams_every : int
-        Draw every ``beams_every``-th valid beam as a line from the scanner (0: none).
+        Draw every ``beams_every``-th beam (by beam index, those with a return) as a line from
+        the scanner (0: none).
 
     Returns
     -------
@@ -117,8 +118,9 @@ def plot_scan(
     sensor_in_world = compose(vehicle_pose, scan.sensor_pose)
     pts = transform_points(sensor_in_world, scan.points())
     if beams_every:
-        origin = np.broadcast_to(sensor_in_world[:2], pts[::beams_every].shape)
-        lines = np.stack([origin, pts[::beams_every]], axis=1)
+        every = (np.arange(len(scan)) % beams_every == 0)[scan.valid]
+        origin = np.broadcast_to(sensor_in_world[:2], pts[every].shape)
+        lines = np.stack([origin, pts[every]], axis=1)
         ax.add_collection(LineCollection(lines, colors=beam_color, linewidths=0.6, alpha=0.8))
     ax.plot(pts[:, 0], pts[:, 1], marker, color=color, markersize=markersize, label=label)
     ax.set_aspect("equal")
