@@ -7,6 +7,7 @@
                    [--truth OUT.tum]
     ladar odometry IN.clf[.bz2] -o OUT.tum [--method NAME] [--rate HZ] [--filter N]
                    [--fov-deg DEG] [--scan-period S]
+    ladar evaluate EST.tum (--relations FILE | --truth FILE.tum) [--max-dt S] [--json]
 
 Errors (a missing or malformed file, a bad argument) print one line naming the problem to
 stderr and exit with status 2; stdout carries nothing but what a command is asked to print.
@@ -16,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import json
 import math
 import sys
 import time
@@ -29,11 +31,13 @@ from .io import (
     read_carmen,
     read_scene,
     read_trajectory_csv,
+    read_tum,
     write_carmen,
     write_tum,
 )
 from .io.tum import quaternions_from_euler
 from .matchers import MATCHERS, make_matcher
+from .metrics import read_relations, relation_errors, run_errors
 from .odometry import OdometryConfig, run_odometry
 from .quadrotor import PROFILE_NAMES, builtin_profile
 from .scan import ScanSequence
@@ -207,6 +211,52 @@ def _cmd_odometry(args) -> int:
     return 0
 
 
+def _cmd_evaluate(args) -> int:
+    estimate = read_tum(args.estimate)
+    if args.relations is not None:
+        relations = read_relations(args.relations, strict=not args.lenient)
+        if relations.skipped:
+            first = "; ".join(f"line {r.line}: {r.reason}" for r in relations.skipped[:3])
+            _say(f"{args.relations}: skipped {len(relations.skipped)} bad row(s) ({first})")
+        errors = relation_errors(estimate.times, estimate.poses_2d(), relations)
+        report = {
+            "estimate": str(args.estimate),
+            "relations": str(args.relations),
+            "all": errors.summary(),
+        }
+        if args.max_dt is not None:
+            report[f"span_le_{args.max_dt:g}s"] = errors.within(args.max_dt).summary()
+        if errors.missing:
+            _say(
+                f"{errors.missing} of {len(relations)} relations have a stamp that "
+                f"{args.estimate} does not; they are not evaluated"
+            )
+        if not len(errors):
+            raise CommandError(
+                f"no relation of {args.relations} matches a stamp of {args.estimate}"
+            )
+    else:
+        truth = read_tum(args.truth)
+        errors = run_errors(estimate.times, estimate.poses_2d(), truth.times, truth.poses_2d())
+        report = {"estimate": str(args.estimate), "truth": str(args.truth), "run": errors.summary()}
+    if args.json:
+        print(json.dumps(report, indent=2, allow_nan=True))
+        return 0
+    for key, values in report.items():
+        if not isinstance(values, dict):
+            continue
+        if "relations" in values:
+            print(
+                f"{key:>12}: {values['relations']} relations, translation "
+                f"{values['translation_mean_m']:.4f} ± {values['translation_std_m']:.4f} m, "
+                f"rotation {values['rotation_mean_deg']:.3f} ± {values['rotation_std_deg']:.3f} deg"
+            )
+        else:
+            for name, value in values.items():
+                print(f"{name:>36}: {value:.6g}")
+    return 0
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="ladar",
@@ -351,6 +401,35 @@ def _parser() -> argparse.ArgumentParser:
         "during a sweep (CARMEN logs do not record it; default 0: instantaneous)",
     )
     odo.set_defaults(run=_cmd_odometry)
+
+    ev = commands.add_parser(
+        "evaluate",
+        help="score an estimated trajectory",
+        description=(
+            "Score a TUM trajectory with the relation metric of Kummerle et al. (2009) against a "
+            ".relations file (mean and standard deviation of translational and rotational "
+            "error), or against a true TUM trajectory (errors along the run, drift per minute, "
+            "1 s relative pose error)."
+        ),
+    )
+    ev.add_argument("estimate", type=Path, metavar="EST.tum")
+    which = ev.add_mutually_exclusive_group(required=True)
+    which.add_argument("--relations", type=Path, metavar="FILE", help="reference relations")
+    which.add_argument("--truth", type=Path, metavar="FILE.tum", help="true trajectory")
+    ev.add_argument(
+        "--max-dt",
+        type=_positive,
+        default=None,
+        metavar="S",
+        help="also report the relations spanning at most S seconds",
+    )
+    ev.add_argument("--json", action="store_true", help="print the report as JSON")
+    ev.add_argument(
+        "--lenient",
+        action="store_true",
+        help="skip and count bad rows of the relations file instead of failing",
+    )
+    ev.set_defaults(run=_cmd_evaluate)
     return parser
 
 

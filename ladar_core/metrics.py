@@ -1,0 +1,304 @@
+"""Accuracy of an estimated trajectory: the relation metric of Kümmerle et al. (2009), errors along
+a run against a true trajectory, drift per minute, and the relative pose error over a time span.
+
+The relation metric (R. Kümmerle, B. Steder, C. Dornhege, M. Ruhnke, G. Grisetti, C. Stachniss,
+A. Kleiner, "On measuring the accuracy of SLAM algorithms", Autonomous Robots 27(4), 2009): for
+each reference relation between the scans at ``t1`` and ``t2``, the estimated relation is
+``d_est = P(t1)^-1 o P(t2)`` and the error ``E = d_ref^-1 o d_est``; the translational error is
+``|E.xy|``, the rotational ``|E.theta|``, each reported as mean and standard deviation over the
+relations.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+
+import numpy as np
+
+from .frames import check_poses, relative, wrap_angle
+from .io.carmen import SkippedLine
+from .io.errors import FileFormatError, numbered_lines, open_text
+
+__all__ = [
+    "RelationErrors",
+    "Relations",
+    "RunErrors",
+    "read_relations",
+    "relation_errors",
+    "run_errors",
+]
+
+_STAMP_DECIMALS = 6
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Relations:
+    """Reference relations between time-stamped poses.
+
+    Attributes
+    ----------
+    t1, t2 : numpy.ndarray, shape (R,)
+        Time stamps, seconds.
+    motion : numpy.ndarray, shape (R, 3)
+        True motion ``(dx, dy, dtheta)`` from the pose at ``t1`` to the pose at ``t2``, in the
+        frame at ``t1``.
+    skipped : tuple of SkippedLine
+        Rows that lenient reading skipped.
+    """
+
+    t1: np.ndarray
+    t2: np.ndarray
+    motion: np.ndarray
+    skipped: tuple = ()
+
+    def __len__(self) -> int:
+        return self.t1.size
+
+    @property
+    def span(self) -> np.ndarray:
+        """``|t2 - t1|``, seconds, shape (R,)."""
+        return np.abs(self.t2 - self.t1)
+
+
+def read_relations(path, *, strict: bool = True) -> Relations:
+    """Read a ``.relations`` file: ``t1 t2 dx dy dz roll pitch yaw`` per line.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    strict : bool
+        Raise on a bad row (default); ``False`` skips and lists it.
+
+    Raises
+    ------
+    FileFormatError
+        Naming the file and line: not 8 numbers or non-finite values; or no relations. A
+        relation with ``t2`` before ``t1`` is kept: the Intel relations have six, between scans
+        whose stamps step backwards.
+    """
+    path = os.fspath(path)
+    rows, skipped = [], []
+    with open_text(path) as handle:
+        for number, text in numbered_lines(path, handle):
+            tokens = text.split()
+            if not tokens or tokens[0].startswith("#"):
+                continue
+            reason = None
+            values = None
+            if len(tokens) != 8:
+                reason = f"expected 8 fields, got {len(tokens)}"
+            else:
+                try:
+                    values = [float(t) for t in tokens]
+                except ValueError:
+                    reason = "non-numeric field"
+                else:
+                    if not all(math.isfinite(v) for v in values):
+                        reason = "non-finite field"
+            if reason is not None:
+                if strict:
+                    raise FileFormatError(path, number, reason)
+                skipped.append(SkippedLine(number, reason))
+                continue
+            rows.append(values)
+    if not rows:
+        raise FileFormatError(path, None, "no relations")
+    arr = np.array(rows)
+    return Relations(t1=arr[:, 0], t2=arr[:, 1], motion=arr[:, [2, 3, 7]], skipped=tuple(skipped))
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class RelationErrors:
+    """Per-relation errors of an estimate.
+
+    Attributes
+    ----------
+    translation : numpy.ndarray, shape (K,)
+        ``|E.xy|``, metres, for the relations whose two stamps the estimate has.
+    rotation : numpy.ndarray, shape (K,)
+        ``|E.theta|``, radians.
+    span : numpy.ndarray, shape (K,)
+        ``|t2 - t1|`` of those relations, seconds.
+    missing : int
+        Relations whose stamps are not in the estimate (not evaluated, and said so).
+    """
+
+    translation: np.ndarray
+    rotation: np.ndarray
+    span: np.ndarray
+    missing: int
+
+    def __len__(self) -> int:
+        return self.translation.size
+
+    def within(self, max_span: float) -> RelationErrors:
+        """The relations spanning at most ``max_span`` seconds."""
+        keep = self.span <= max_span
+        return RelationErrors(
+            self.translation[keep], self.rotation[keep], self.span[keep], self.missing
+        )
+
+    def summary(self) -> dict:
+        """Mean and standard deviation of both errors (metres and degrees) and the counts."""
+        if len(self) == 0:
+            nan = float("nan")
+            return {
+                "relations": 0,
+                "missing": self.missing,
+                "translation_mean_m": nan,
+                "translation_std_m": nan,
+                "rotation_mean_deg": nan,
+                "rotation_std_deg": nan,
+            }
+        rotation = np.degrees(self.rotation)
+        return {
+            "relations": len(self),
+            "missing": self.missing,
+            "translation_mean_m": float(self.translation.mean()),
+            "translation_std_m": float(self.translation.std()),
+            "rotation_mean_deg": float(rotation.mean()),
+            "rotation_std_deg": float(rotation.std()),
+        }
+
+
+def _stamp_index(times: np.ndarray) -> dict:
+    index = {}
+    for i, t in enumerate(np.round(times, _STAMP_DECIMALS)):
+        index.setdefault(float(t), i)
+    return index
+
+
+def relation_errors(times, poses, relations: Relations) -> RelationErrors:
+    """The relation metric of an estimated trajectory.
+
+    Parameters
+    ----------
+    times : array_like, shape (N,)
+        Time stamps of the estimate (in any order; matched to the relations' stamps to the
+        microsecond, as CARMEN prints them).
+    poses : array_like, shape (N, 3)
+        Estimated poses ``(x, y, theta)``.
+    relations : Relations
+
+    Returns
+    -------
+    RelationErrors
+    """
+    times = np.asarray(times, dtype=float)
+    poses = check_poses(poses, "poses")
+    if poses.shape != (times.size, 3):
+        raise ValueError(f"Expected poses with shape ({times.size}, 3), got {poses.shape}")
+    index = _stamp_index(times)
+    i1 = [index.get(float(t)) for t in np.round(relations.t1, _STAMP_DECIMALS)]
+    i2 = [index.get(float(t)) for t in np.round(relations.t2, _STAMP_DECIMALS)]
+    found = np.array([a is not None and b is not None for a, b in zip(i1, i2, strict=True)])
+    a = np.array([i for i, f in zip(i1, found, strict=True) if f], dtype=int)
+    b = np.array([i for i, f in zip(i2, found, strict=True) if f], dtype=int)
+    estimated = relative(poses[a], poses[b]) if a.size else np.zeros((0, 3))
+    error = relative(relations.motion[found], estimated) if a.size else np.zeros((0, 3))
+    return RelationErrors(
+        translation=np.hypot(error[:, 0], error[:, 1]),
+        rotation=np.abs(wrap_angle(error[:, 2])) if a.size else np.zeros(0),
+        span=relations.span[found],
+        missing=int((~found).sum()),
+    )
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class RunErrors:
+    """Errors along a run against the true trajectory, both anchored at their first pose.
+
+    Attributes
+    ----------
+    times : numpy.ndarray, shape (N,)
+    error : numpy.ndarray, shape (N, 3)
+        Estimated minus true ``(x, y, heading)`` in the frame of the first pose (metres,
+        radians; heading wrapped).
+    rpe_translation, rpe_rotation : numpy.ndarray, shape (M,)
+        Relative pose error over ``rpe_span`` seconds: for each pose, the error of the motion to
+        the first pose at least that much later (metres, radians).
+    rpe_span : float
+        Seconds.
+    """
+
+    times: np.ndarray
+    error: np.ndarray
+    rpe_translation: np.ndarray
+    rpe_rotation: np.ndarray
+    rpe_span: float
+
+    def summary(self) -> dict:
+        """Final, largest and RMS errors per axis, drift per minute and the relative pose error."""
+        minutes = (self.times[-1] - self.times[0]) / 60.0
+        position = np.hypot(self.error[:, 0], self.error[:, 1])
+        heading = np.degrees(np.abs(self.error[:, 2]))
+        final = self.error[-1]
+        out = {
+            "poses": int(self.times.size),
+            "duration_s": float(self.times[-1] - self.times[0]),
+            "final_x_m": float(final[0]),
+            "final_y_m": float(final[1]),
+            "final_position_m": float(position[-1]),
+            "final_heading_deg": float(math.degrees(final[2])),
+            "max_position_m": float(position.max()),
+            "max_heading_deg": float(heading.max()),
+            "rms_x_m": float(np.sqrt(np.mean(self.error[:, 0] ** 2))),
+            "rms_y_m": float(np.sqrt(np.mean(self.error[:, 1] ** 2))),
+            "rms_heading_deg": float(np.sqrt(np.mean(heading**2))),
+            "position_drift_m_per_min": float(position[-1] / minutes) if minutes > 0 else math.nan,
+            "heading_drift_deg_per_min": float(heading[-1] / minutes) if minutes > 0 else math.nan,
+            f"rpe_{self.rpe_span:g}s_translation_mean_m": float(np.mean(self.rpe_translation))
+            if self.rpe_translation.size
+            else math.nan,
+            f"rpe_{self.rpe_span:g}s_rotation_mean_deg": float(
+                np.degrees(np.mean(self.rpe_rotation))
+            )
+            if self.rpe_rotation.size
+            else math.nan,
+        }
+        return out
+
+
+def run_errors(times, poses, truth_times, truth_poses, *, rpe_span: float = 1.0) -> RunErrors:
+    """Compare an estimate with the true trajectory at the estimate's time stamps.
+
+    Parameters
+    ----------
+    times : array_like, shape (N,)
+        Strictly increasing estimate stamps within the truth's span, seconds.
+    poses : array_like, shape (N, 3)
+    truth_times : array_like, shape (M,)
+        Strictly increasing, seconds.
+    truth_poses : array_like, shape (M, 3)
+        Interpolated to ``times``.
+    rpe_span : float
+        Seconds of the relative pose error.
+
+    Returns
+    -------
+    RunErrors
+
+    Raises
+    ------
+    ValueError
+        If the stamps do not increase, or the estimate reaches outside the truth.
+    """
+    from .trajectory import Trajectory2D
+
+    estimate = Trajectory2D(times, poses, name="estimate")
+    truth = Trajectory2D(truth_times, truth_poses, name="truth").interpolate(estimate.times)
+    anchored_truth = relative(truth[0], truth)
+    anchored_estimate = relative(estimate.poses[0], estimate.poses)
+    error = anchored_estimate - anchored_truth
+    error[:, 2] = wrap_angle(error[:, 2])
+    later = np.searchsorted(estimate.times, estimate.times + rpe_span - 1e-9)
+    has = later < estimate.times.size
+    a, b = np.flatnonzero(has), later[has]
+    if a.size:
+        e = relative(relative(truth[a], truth[b]), relative(estimate.poses[a], estimate.poses[b]))
+        rpe_t, rpe_r = np.hypot(e[:, 0], e[:, 1]), np.abs(wrap_angle(e[:, 2]))
+    else:
+        rpe_t = rpe_r = np.zeros(0)
+    return RunErrors(estimate.times, error, rpe_t, rpe_r, float(rpe_span))

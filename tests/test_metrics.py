@@ -1,0 +1,141 @@
+"""The relation metric, errors along a run, and ``ladar evaluate``."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from ladar_core.frames import compose, relative
+from ladar_core.io import FileFormatError, write_tum
+from ladar_core.metrics import read_relations, relation_errors, run_errors
+
+
+def _write_relations(path, rows):
+    path.write_text("".join(" ".join(f"{v:.6f}" for v in row) + "\n" for row in rows))
+    return path
+
+
+def test_relation_metric_on_a_hand_made_case(tmp_path):
+    times = np.array([10.0, 11.0, 12.0])
+    truth = np.array([[0, 0, 0], [1, 0, math.pi / 2], [1, 1, math.pi / 2]], dtype=float)
+    rows = [
+        [
+            times[i],
+            times[j],
+            *relative(truth[i], truth[j])[:2],
+            0,
+            0,
+            0,
+            relative(truth[i], truth[j])[2],
+        ]
+        for i, j in ((0, 1), (1, 2), (0, 2))
+    ]
+    relations = read_relations(_write_relations(tmp_path / "r.relations", rows))
+    exact = relation_errors(times, truth, relations)
+    np.testing.assert_allclose(exact.translation, 0.0, atol=1e-6)
+    # An estimate whose last step is 10 cm too long and turned 0.1 rad too far.
+    estimate = truth.copy()
+    estimate[2] = compose(truth[1], [1.1, 0.0, 0.1])
+    errors = relation_errors(times, estimate, relations)
+    np.testing.assert_allclose(errors.translation, [0.0, 0.1, 0.1], atol=1e-6)
+    np.testing.assert_allclose(errors.rotation, [0.0, 0.1, 0.1], atol=1e-6)
+    summary = errors.summary()
+    assert summary["relations"] == 3 and summary["missing"] == 0
+    assert summary["translation_mean_m"] == pytest.approx(0.2 / 3, abs=1e-6)
+    assert errors.within(1.5).summary()["relations"] == 2
+
+
+def test_relations_with_unknown_stamps_are_counted_missing(tmp_path):
+    rows = [[1.0, 2.0, 1, 0, 0, 0, 0, 0], [1.0, 9.0, 1, 0, 0, 0, 0, 0]]
+    relations = read_relations(_write_relations(tmp_path / "r.relations", rows))
+    errors = relation_errors([1.0, 2.0], [[0, 0, 0], [1, 0, 0]], relations)
+    assert len(errors) == 1 and errors.missing == 1
+
+
+def test_the_metric_reproduces_the_published_wheel_odometry_numbers(intel_log, aces_log):
+    from ladar_core import datasets
+
+    expected = {"intel": (0.023, 1.50), "aces": (0.037, 0.87)}  # data README, spans <= 10 s
+    for name, log in (("intel", intel_log), ("aces", aces_log)):
+        relations = read_relations(datasets.fetch(f"radish/{name}.relations"))
+        summary = relation_errors(log.times, log.robot_poses, relations).within(10.0).summary()
+        assert summary["missing"] == 0
+        assert summary["translation_mean_m"] == pytest.approx(expected[name][0], abs=0.0006)
+        assert summary["rotation_mean_deg"] == pytest.approx(expected[name][1], abs=0.006)
+
+
+@pytest.mark.parametrize(
+    ("row", "reason"),
+    [
+        ("1 2 3\n", "expected 8 fields"),
+        ("1 2 x 0 0 0 0 0\n", "non-numeric"),
+        ("1 2 nan 0 0 0 0 0\n", "non-finite"),
+    ],
+)
+def test_bad_relation_rows(tmp_path, row, reason):
+    path = tmp_path / "bad.relations"
+    path.write_text("1 2 0 0 0 0 0 0\n" + row + "3 4 0 0 0 0 0 0\n")
+    with pytest.raises(FileFormatError, match=rf"bad\.relations:2: {reason}"):
+        read_relations(path)
+    lenient = read_relations(path, strict=False)
+    assert len(lenient) == 2 and [s.line for s in lenient.skipped] == [2]
+
+
+def test_run_errors_anchor_at_the_first_pose_and_measure_drift():
+    times = np.arange(0.0, 60.01, 0.5)
+    truth = np.column_stack([times, np.zeros_like(times), np.zeros_like(times)])
+    offset = np.array([5.0, -3.0, 1.0])  # an estimate in another frame, with 1 mm/s of x drift
+    estimate = compose(offset, np.column_stack([1.001 * times, 0 * times, 0 * times]))
+    errors = run_errors(times, estimate, times, truth)
+    summary = errors.summary()
+    assert summary["final_x_m"] == pytest.approx(0.06, abs=1e-9)
+    assert summary["position_drift_m_per_min"] == pytest.approx(0.06, abs=1e-9)
+    assert summary["final_heading_deg"] == pytest.approx(0.0, abs=1e-9)
+    assert summary["rpe_1s_translation_mean_m"] == pytest.approx(0.001, abs=1e-9)
+
+
+def _evaluate(*args):
+    return subprocess.run(
+        [sys.executable, "-m", "ladar_core.cli", "evaluate", *map(str, args)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+
+
+def test_ladar_evaluate_with_relations_prints_json(tmp_path):
+    times = np.array([10.0, 11.0, 12.0])
+    poses = np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0]], dtype=float)
+    write_tum(tmp_path / "est.tum", times, poses)
+    rows = [[10, 11, 1, 0, 0, 0, 0, 0], [10, 12, 2.5, 0, 0, 0, 0, 0]]
+    rel = _write_relations(tmp_path / "r.relations", rows)
+    result = _evaluate(tmp_path / "est.tum", "--relations", rel, "--max-dt", "1.5", "--json")
+    assert result.returncode == 0, result.stderr
+    report = json.loads(result.stdout)
+    assert report["all"]["translation_mean_m"] == pytest.approx(0.25, abs=1e-6)
+    assert report["span_le_1.5s"]["relations"] == 1
+
+
+def test_ladar_evaluate_against_a_truth(tmp_path):
+    times = np.arange(0.0, 10.0, 0.1)
+    truth = np.column_stack([times, 0 * times, 0 * times])
+    write_tum(tmp_path / "truth.tum", times, truth)
+    write_tum(tmp_path / "est.tum", times, truth * [1.01, 1, 1])
+    result = _evaluate(tmp_path / "est.tum", "--truth", tmp_path / "truth.tum", "--json")
+    assert result.returncode == 0, result.stderr
+    assert json.loads(result.stdout)["run"]["final_x_m"] == pytest.approx(0.099, abs=1e-5)
+
+
+def test_ladar_evaluate_bad_relations_exit_2(tmp_path):
+    write_tum(tmp_path / "est.tum", [1.0], [[0, 0, 0]])
+    bad = tmp_path / "bad.relations"
+    bad.write_text("1 2 3\n")
+    result = _evaluate(tmp_path / "est.tum", "--relations", bad)
+    assert result.returncode == 2
+    assert "bad.relations:1: expected 8 fields" in result.stderr
+    assert "Traceback" not in result.stderr
