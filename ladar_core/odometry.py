@@ -30,6 +30,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from .attitude import level_scan
 from .deskew import deskew
 from .frames import compose, relative, wrap_angle
 from .matchers.base import Matcher, MatchResult, MotionPrior
@@ -197,6 +198,7 @@ def run_odometry(
     matcher: Matcher,
     config: OdometryConfig | None = None,
     *,
+    ins=None,
     progress: Callable[[int], None] | None = None,
 ) -> OdometryResult:
     """Estimate poses along a sequence of scans.
@@ -207,6 +209,11 @@ def run_odometry(
         In the order they were taken (a log's file order).
     matcher : Matcher
     config : OdometryConfig, optional
+    ins : object with ``interpolate(times) -> (positions, attitudes)``, optional
+        An attitude source such as an INS, for instance a
+        :class:`~ladar_core.trajectory.Trajectory3D`: every scan is levelled with its roll and
+        pitch at each beam's time (:func:`ladar_core.attitude.level_scan`, the thesis's remedy for
+        eq 3.7) before it is matched.
     progress : callable, optional
         Called with the number of scans done after each one (for a progress bar).
 
@@ -224,12 +231,33 @@ def run_odometry(
         raise ValueError("Expected at least one scan")
     times = np.array([s.time for s in scans])
     indices = select_scans(times, stride=config.stride, rate=config.rate)
+    if ins is not None:
+        scans = _Levelled(scans, ins)
     result = _single_pass(scans, indices, times, matcher, config, None, progress)
     if not any(scans[i].scan_period > 0 for i in indices):
         return result
     for _ in range(config.deskew_passes):
         result = _single_pass(scans, indices, times, matcher, config, _own_velocities(result), None)
     return result
+
+
+class _Levelled:
+    """The scans of a sequence, each levelled with an attitude source's roll and pitch when it is
+    first asked for (and remembered: a scan is matched more than once)."""
+
+    def __init__(self, scans, ins):
+        self._scans, self._ins, self._done = scans, ins, {}
+
+    def __len__(self) -> int:
+        return len(self._scans)
+
+    def __getitem__(self, index: int) -> Scan:
+        index = int(index)
+        if index not in self._done:
+            scan = self._scans[index]
+            _, attitudes = self._ins.interpolate(scan.beam_times)
+            self._done[index] = level_scan(scan, attitudes[:, 0], attitudes[:, 1])
+        return self._done[index]
 
 
 def _own_velocities(result: OdometryResult) -> np.ndarray:
