@@ -380,10 +380,10 @@ class HistogramMatcher(Matcher):
             gap_hi = np.mod(bearings[hi] - bearing, TWO_PI)
             gap_lo = np.mod(bearing - bearings[lo], TWO_PI)
             match = np.where(gap_hi < gap_lo, hi, lo)
-            qx, qy_ = rx[match], ry[match]
-            distance2 = (mx - qx) ** 2 + (my - qy_) ** 2
+            dx, dy = mx - rx[match], my - ry[match]
+            distance2 = dx * dx + dy * dy
             nx, ny = rnx[match], rny[match]
-            residual = nx * (mx - qx) + ny * (my - qy_)
+            residual = nx * dx + ny * dy
             normal_agreement = np.abs(nx * (c * snx - s * sny) + ny * (s * snx + c * sny))
             wm = rw[match]
             ok = (wm > 0) & (distance2 < gate * gate) & (normal_agreement >= cos_normal)
