@@ -364,29 +364,40 @@ class HistogramMatcher(Matcher):
         history = []
         out = {"failure": "", "diagnostics": {}}
         converged = False
+        associated_at = None
         for _ in range(cfg.refine_iterations):
             c, s = math.cos(pose[2]), math.sin(pose[2])
             qx = c * sx - s * sy
             qy = s * sx + c * sy
             mx = qx + pose[0]
             my = qy + pose[1]
-            bearing = np.arctan2(my, mx)
-            if geo_r.closed:
-                bearing = bearings[0] + np.mod(bearing - bearings[0], TWO_PI)
-            # The reference point nearest in bearing: one of the two beams around the bearing.
-            j = np.searchsorted(bearings, bearing)
-            lo = np.clip(j - 1, 0, m - 1)
-            hi = j % m if geo_r.closed else np.minimum(j, m - 1)
-            gap_hi = np.mod(bearings[hi] - bearing, TWO_PI)
-            gap_lo = np.mod(bearing - bearings[lo], TWO_PI)
-            match = np.where(gap_hi < gap_lo, hi, lo)
-            dx, dy = mx - rx[match], my - ry[match]
-            distance2 = dx * dx + dy * dy
-            nx, ny = rnx[match], rny[match]
+            moved = (
+                associated_at is None
+                or math.hypot(pose[0] - associated_at[0], pose[1] - associated_at[1]) > 0.005
+                or abs(pose[2] - associated_at[2]) > 1e-3
+            )
+            if moved:
+                # Correspondences: the reference point nearest in bearing (one of the two beams
+                # around the moved point's bearing). Kept while the pose moves by less than
+                # 5 mm and 0.06 deg from where they were found.
+                associated_at = pose.copy()
+                bearing = np.arctan2(my, mx)
+                if geo_r.closed:
+                    bearing = bearings[0] + np.mod(bearing - bearings[0], TWO_PI)
+                j = np.searchsorted(bearings, bearing)
+                lo = np.clip(j - 1, 0, m - 1)
+                hi = j % m if geo_r.closed else np.minimum(j, m - 1)
+                gap_hi = np.mod(bearings[hi] - bearing, TWO_PI)
+                gap_lo = np.mod(bearing - bearings[lo], TWO_PI)
+                match = np.where(gap_hi < gap_lo, hi, lo)
+                tx, ty = rx[match], ry[match]
+                nx, ny = rnx[match], rny[match]
+                wm = rw[match]
+                normal_agreement = np.abs(nx * (c * snx - s * sny) + ny * (s * snx + c * sny))
+                candidate = (wm > 0) & (normal_agreement >= cos_normal)
+            dx, dy = mx - tx, my - ty
             residual = nx * dx + ny * dy
-            normal_agreement = np.abs(nx * (c * snx - s * sny) + ny * (s * snx + c * sny))
-            wm = rw[match]
-            ok = (wm > 0) & (distance2 < gate * gate) & (normal_agreement >= cos_normal)
+            ok = candidate & (dx * dx + dy * dy < gate * gate)
             n_ok = int(np.count_nonzero(ok))
             if n_ok < max(10, cfg.min_inlier_share * n_src):
                 out["failure"] = (
