@@ -5,8 +5,8 @@
     ladar simulate --scene NAME|FILE.json --trajectory NAME|FILE.csv [--sensor NAME]
                    [--noise SIGMA_M] [--rate HZ] [--mode 2d|3d] [--seed N] -o OUT.clf
                    [--truth OUT.tum]
-    ladar odometry IN.clf[.bz2] -o OUT.tum [--method NAME] [--rate HZ] [--filter N]
-                   [--fov-deg DEG] [--scan-period S]
+    ladar odometry IN.clf[.bz2]|IN.bag|BAGDIR -o OUT.tum [--method NAME] [--rate HZ]
+                   [--filter N] [--fov-deg DEG] [--scan-period S] [--topic TOPIC]
     ladar evaluate EST.tum (--relations FILE | --truth FILE.tum) [--max-dt S] [--json]
 
 Errors (a missing or malformed file, a bad argument) print one line naming the problem to
@@ -35,6 +35,7 @@ from .io import (
     write_carmen,
     write_tum,
 )
+from .io.rosbag import read_rosbag_scans
 from .io.tum import quaternions_from_euler
 from .matchers import MATCHERS, make_matcher
 from .metrics import read_relations, relation_errors, run_errors
@@ -162,18 +163,34 @@ def _say(message: str) -> None:
     print(f"ladar: {message}", file=sys.stderr)
 
 
-def _cmd_odometry(args) -> int:
-    log = read_carmen(args.log, strict=False, fov_deg=args.fov_deg)
-    if log.skipped:
-        first = "; ".join(f"line {s.line}: {s.reason}" for s in log.skipped[:3])
-        _say(f"{args.log}: skipped {len(log.skipped)} bad line(s) ({first})")
-    reversals = len(log.scans.time_reversals)
+def _is_bag(path: Path) -> bool:
+    return path.suffix in (".bag", ".db3", ".mcap") or path.is_dir()
+
+
+def _read_scans(args) -> ScanSequence:
+    """The scans of a CARMEN log or a ROS bag, bad records skipped and reported."""
+    if _is_bag(args.log):
+        scans, skipped = read_rosbag_scans(args.log, topic=args.topic, strict=False)
+        unit = "message"
+    else:
+        if args.topic is not None:
+            raise CommandError("--topic applies to ROS bags only")
+        log = read_carmen(args.log, strict=False, fov_deg=args.fov_deg)
+        scans, skipped, unit = log.scans, log.skipped, "line"
+    if skipped:
+        first = "; ".join(f"{unit} {s.line}: {s.reason}" for s in skipped[:3])
+        _say(f"{args.log}: skipped {len(skipped)} bad {unit}(s) ({first})")
+    reversals = len(scans.time_reversals)
     if reversals:
         _say(
             f"{args.log}: {reversals} scan(s) stamped earlier than the scan before them; "
             "they are processed in file order and written with their own stamps"
         )
-    scans = log.scans
+    return scans
+
+
+def _cmd_odometry(args) -> int:
+    scans = _read_scans(args)
     if args.scan_period is not None:
         scans = ScanSequence(dataclasses.replace(s, scan_period=args.scan_period) for s in scans)
     settings = {}
@@ -188,7 +205,7 @@ def _cmd_odometry(args) -> int:
 
     started = time.perf_counter()
     with tqdm(
-        total=len(log.scans),
+        total=len(scans),
         unit="scan",
         file=sys.stderr,
         desc=args.method,
@@ -199,11 +216,11 @@ def _cmd_odometry(args) -> int:
             scans, matcher, config, progress=lambda done: bar.update(done - bar.n)
         )
     elapsed = time.perf_counter() - started
-    poses = result.poses_at_all_scans(len(log.scans))
-    write_tum(args.output, log.times, poses)
+    poses = result.poses_at_all_scans(len(scans))
+    write_tum(args.output, scans.times, poses)
     reasons = ", ".join(f"{n} x {why}" for why, n in result.reasons.most_common(3))
     _say(
-        f"{len(log.scans)} scans, {len(result.indices)} matched with {args.method} in "
+        f"{len(scans)} scans, {len(result.indices)} matched with {args.method} in "
         f"{elapsed:.1f} s ({len(result.indices) / max(elapsed, 1e-9):.0f} scans/s); "
         f"{result.n_unusable} unusable{f' ({reasons})' if reasons else ''}, "
         f"{result.n_degenerate} degenerate; wrote {args.output}"
@@ -356,7 +373,15 @@ def _parser() -> argparse.ArgumentParser:
             "is not used. Bad lines are skipped and counted."
         ),
     )
-    odo.add_argument("log", type=Path, metavar="IN.clf[.bz2]", help="CARMEN log")
+    odo.add_argument(
+        "log",
+        type=Path,
+        metavar="IN",
+        help="CARMEN log (.clf, .clf.bz2, .gz) or ROS 1/2 bag with LaserScan",
+    )
+    odo.add_argument(
+        "--topic", default=None, help="LaserScan topic of a bag (default: its only LaserScan topic)"
+    )
     odo.add_argument(
         "-o",
         "--output",

@@ -1,4 +1,5 @@
-"""Reading and writing files: CARMEN laser logs, TUM trajectories, trajectory CSV, scene JSON.
+"""Reading and writing files: CARMEN laser logs, ROS bags of LaserScan, TUM trajectories,
+trajectory CSV, scene JSON.
 
 Every reader raises :class:`FileFormatError` naming the file and line on malformed input;
 the CARMEN reader can instead skip bad lines and count them (``strict=False``).
@@ -6,6 +7,7 @@ the CARMEN reader can instead skip bad lines and count them (``strict=False``).
 
 from .carmen import LaserLog, SkippedLine, read_carmen, write_carmen
 from .errors import FileFormatError
+from .rosbag import read_rosbag_scans, write_rosbag_scans
 from .scene_json import read_scene, write_scene
 from .trajectory_csv import read_trajectory_csv, write_trajectory_csv
 from .tum import TumTrajectory, read_tum, write_tum
@@ -16,10 +18,12 @@ __all__ = [
     "SkippedLine",
     "TumTrajectory",
     "read_carmen",
+    "read_rosbag_scans",
     "read_scene",
     "read_trajectory_csv",
     "read_tum",
     "write_carmen",
+    "write_rosbag_scans",
     "write_scene",
     "write_trajectory_csv",
     "write_tum",
