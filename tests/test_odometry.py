@@ -139,21 +139,20 @@ def test_levelling_with_an_ins_removes_the_tilt_error():
     from ladar_core.simulate import simulate_run_3d
 
     flight = builtin_profile("profile1").trajectory
-    part = flight.__class__(
-        flight.times[flight.times <= 20.0],
-        flight.positions[flight.times <= 20.0],
-        flight.attitudes[flight.times <= 20.0],
-    )
-    run = simulate_run_3d(
-        builtin_scene_3d("ant"), part, LD_OEM, noise_sigma=0.02, rng=np.random.default_rng(3)
-    )
-    planar = run.truth.to_2d().poses
-    truth = relative(planar[0], planar)
-    worst = {}
-    for label, ins in (("tilted", None), ("levelled", part)):
-        result = run_odometry(run.scans, HistogramMatcher(), ins=ins)
-        error = result.poses - truth[result.indices]
-        worst[label] = float(np.hypot(error[:, 0], error[:, 1]).max())
-    # Measured: 10.2 cm tilted, 4.6 cm levelled (the rest is matching and in-scan motion).
-    assert worst["levelled"] < 0.06
-    assert worst["levelled"] < 0.6 * worst["tilted"]
+    keep = flight.times <= 20.0
+    part = flight.__class__(flight.times[keep], flight.positions[keep], flight.attitudes[keep])
+    worst = {"tilted": [], "levelled": []}
+    for seed in (3, 4, 5):
+        run = simulate_run_3d(
+            builtin_scene_3d("ant"), part, LD_OEM, noise_sigma=0.02, rng=np.random.default_rng(seed)
+        )
+        planar = run.truth.to_2d().poses
+        truth = relative(planar[0], planar)
+        for label, ins in (("tilted", None), ("levelled", part)):
+            result = run_odometry(run.scans, HistogramMatcher(), ins=ins)
+            error = result.poses - truth[result.indices]
+            worst[label].append(float(np.hypot(error[:, 0], error[:, 1]).max()))
+    # Measured: about 10 cm tilted and 5 cm levelled, averaged over the seeds (the rest is
+    # matching and in-scan motion).
+    assert np.mean(worst["levelled"]) < 0.06
+    assert np.mean(worst["levelled"]) < 0.6 * np.mean(worst["tilted"])
