@@ -109,8 +109,8 @@ class HistogramConfig:
     across_tolerance_deg: float = 20.0
     min_axis_support: float = 8.0
     filter_setting: int = 0
-    half_window: int = 3
-    max_extent: float = 1.0
+    half_window: int = 5
+    max_extent: float = 0.5
     min_linearity: float = 0.8
     refine: bool = True
     refine_iterations: int = 10
