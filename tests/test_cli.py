@@ -281,3 +281,45 @@ def test_odometry_on_a_missing_or_empty_log_exits_2(tmp_path, content, message):
     assert result.returncode == 2
     assert message in result.stderr
     assert "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize("method", ["icp", "icp-point", "thesis"])
+def test_odometry_with_every_method_and_a_rate(tmp_path, method):
+    log = tmp_path / "lms.clf"
+    assert (
+        main(
+            [
+                "simulate",
+                "--scene",
+                "ant",
+                "--trajectory",
+                "ant-loop",
+                "--sensor",
+                "lms-200",
+                "--noise",
+                "0.01",
+                "--rate",
+                "10",
+                "-o",
+                str(log),
+                "--truth",
+                str(tmp_path / "truth.tum"),
+            ]
+        )
+        == 0
+    )
+    out = tmp_path / f"{method}.tum"
+    result = _ladar("odometry", log, "-o", out, "--method", method, "--rate", "5")
+    assert result.returncode == 0, result.stderr
+    estimate, truth = read_tum(out), read_tum(tmp_path / "truth.tum")
+    assert len(estimate) == len(truth)  # one pose per input scan, the skipped ones interpolated
+    assert f"matched with {method}" in result.stderr
+    from ladar_core.frames import relative
+
+    true_rel = relative(truth.poses_2d()[0], truth.poses_2d())
+    assert np.all(np.isfinite(estimate.poses_2d()))
+    np.testing.assert_array_equal(estimate.poses_2d()[0], 0.0)
+    drift = np.hypot(*(estimate.poses_2d()[100, :2] - true_rel[100, :2]))
+    # Ten seconds in. Measured: ICP point-to-plane a few cm; point-to-point ICP and the thesis's
+    # matcher without its filter 0.8 m (their known weaknesses, see chapter 3).
+    assert drift < (0.1 if method == "icp" else 2.0)
