@@ -172,6 +172,52 @@ def _beam_rays(vehicle_poses: np.ndarray, mount: np.ndarray, angles: np.ndarray)
     return origins, vehicle_poses[..., 2] + mount[2] + angles
 
 
+def _noise(sensor: SensorModel, noise_sigma, dropout: float, rng) -> float:
+    """The range noise to apply (the data sheet's by default), checked against the generator."""
+    noise_sigma = sensor.range_sigma if noise_sigma is None else float(noise_sigma)
+    _check_rng(rng, noise_sigma, dropout)
+    return noise_sigma
+
+
+def _mount(sensor_pose) -> np.ndarray:
+    mount = check_poses(sensor_pose, "sensor_pose")
+    if mount.shape != (3,):
+        raise ValueError(f"Expected sensor_pose with shape (3,), got {mount.shape}")
+    return mount
+
+
+def _beam_times(trajectory, sensor: SensorModel, rate, in_scan_motion: bool):
+    """First-beam times (N,) of the scans and the time of every beam (N, n)."""
+    starts = scan_times(trajectory, sensor, rate)
+    offsets = sensor.beam_time_offsets() if in_scan_motion else np.zeros(sensor.n_beams)
+    return starts, starts[:, None] + offsets[None, :]
+
+
+def _measured_scans(
+    true_ranges,
+    starts,
+    sensor: SensorModel,
+    mount,
+    noise_sigma: float,
+    dropout: float,
+    rng,
+    in_scan_motion: bool,
+) -> ScanSequence:
+    """The scans the sensor reports for true ranges (N, n) cast at ``starts``."""
+    ranges = apply_range_errors(
+        true_ranges, sensor, noise_sigma=noise_sigma, dropout=dropout, rng=rng
+    )
+    return ScanSequence.from_ranges(
+        ranges,
+        starts,
+        sensor.beam_angles(),
+        max_range=sensor.max_range,
+        min_range=sensor.min_range,
+        scan_period=sensor.scan_period if in_scan_motion else 0.0,
+        sensor_pose=mount,
+    )
+
+
 def simulate_run(
     scene: Scene2D,
     trajectory: Trajectory2D,
@@ -211,28 +257,17 @@ def simulate_run(
     -------
     SimulatedRun
     """
-    noise_sigma = sensor.range_sigma if noise_sigma is None else float(noise_sigma)
-    _check_rng(rng, noise_sigma, dropout)
-    mount = check_poses(sensor_pose, "sensor_pose")
-    starts = scan_times(trajectory, sensor, rate)
+    noise_sigma = _noise(sensor, noise_sigma, dropout, rng)
+    mount = _mount(sensor_pose)
+    starts, times = _beam_times(trajectory, sensor, rate, in_scan_motion)
     angles = sensor.beam_angles()
-    offsets = sensor.beam_time_offsets() if in_scan_motion else np.zeros(angles.size)
-    beam_poses = trajectory.interpolate(starts[:, None] + offsets[None, :])
+    beam_poses = trajectory.interpolate(times)
     origins, directions = _beam_rays(beam_poses, mount, angles[None, :])
     true_ranges = cast_rays(
         scene, origins.reshape(-1, 2), directions.reshape(-1), sensor.max_range
     ).reshape(starts.size, angles.size)
-    ranges = apply_range_errors(
-        true_ranges, sensor, noise_sigma=noise_sigma, dropout=dropout, rng=rng
-    )
-    scans = ScanSequence.from_ranges(
-        ranges,
-        starts,
-        angles,
-        max_range=sensor.max_range,
-        min_range=sensor.min_range,
-        scan_period=sensor.scan_period if in_scan_motion else 0.0,
-        sensor_pose=mount,
+    scans = _measured_scans(
+        true_ranges, starts, sensor, mount, noise_sigma, dropout, rng, in_scan_motion
     )
     truth = Trajectory2D(starts, beam_poses[:, 0, :], name=trajectory.name)
     return SimulatedRun(scans=scans, truth=truth)
@@ -266,12 +301,11 @@ def simulate_scan(
     -------
     Scan
     """
-    noise_sigma = sensor.range_sigma if noise_sigma is None else float(noise_sigma)
-    _check_rng(rng, noise_sigma, dropout)
+    noise_sigma = _noise(sensor, noise_sigma, dropout, rng)
     vehicle = check_poses(pose)
     if vehicle.shape != (3,):
         raise ValueError(f"Expected one pose with shape (3,), got {vehicle.shape}")
-    mount = check_poses(sensor_pose, "sensor_pose")
+    mount = _mount(sensor_pose)
     origin, directions = _beam_rays(vehicle, mount, sensor.beam_angles())
     true_ranges = cast_rays(scene, origin, directions, sensor.max_range)
     ranges = apply_range_errors(
@@ -348,16 +382,11 @@ def simulate_run_3d(
         box, below the floor or above the ceiling), naming the first time it does; on a
         trajectory shorter than one scan; or on bad noise settings.
     """
-    noise_sigma = sensor.range_sigma if noise_sigma is None else float(noise_sigma)
-    _check_rng(rng, noise_sigma, dropout)
-    mount = check_poses(sensor_pose, "sensor_pose")
-    if mount.shape != (3,):
-        raise ValueError(f"Expected sensor_pose with shape (3,), got {mount.shape}")
+    noise_sigma = _noise(sensor, noise_sigma, dropout, rng)
+    mount = _mount(sensor_pose)
     _check_inside(scene, trajectory.name, trajectory.times, trajectory.positions, "the vehicle is")
-    starts = scan_times(trajectory, sensor, rate)
+    starts, times = _beam_times(trajectory, sensor, rate, in_scan_motion)
     angles = sensor.beam_angles()
-    offsets = sensor.beam_time_offsets() if in_scan_motion else np.zeros(angles.size)
-    times = starts[:, None] + offsets[None, :]
     positions, attitudes = trajectory.interpolate(times)  # (N, n, 3) each
     dcm = nav_from_body_dcm(attitudes[..., 0], attitudes[..., 1], attitudes[..., 2])
     origins = positions  # eq 3.5 with the lever arm as the body-frame point
@@ -368,17 +397,8 @@ def simulate_run_3d(
     true_ranges = cast_rays_3d(
         scene, origins.reshape(-1, 3), directions.reshape(-1, 3), sensor.max_range
     ).reshape(starts.size, angles.size)
-    ranges = apply_range_errors(
-        true_ranges, sensor, noise_sigma=noise_sigma, dropout=dropout, rng=rng
-    )
-    scans = ScanSequence.from_ranges(
-        ranges,
-        starts,
-        angles,
-        max_range=sensor.max_range,
-        min_range=sensor.min_range,
-        scan_period=sensor.scan_period if in_scan_motion else 0.0,
-        sensor_pose=mount,
+    scans = _measured_scans(
+        true_ranges, starts, sensor, mount, noise_sigma, dropout, rng, in_scan_motion
     )
     truth = Trajectory3D(starts, positions[:, 0, :], attitudes[:, 0, :], name=trajectory.name)
     return SimulatedRun3D(scans=scans, truth=truth)
