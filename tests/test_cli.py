@@ -9,8 +9,16 @@ import numpy as np
 import pytest
 
 from ladar_core.cli import main
-from ladar_core.io import read_carmen, read_tum, write_trajectory_csv
+from ladar_core.frames import relative
+from ladar_core.io import read_carmen, read_tum, write_scene, write_trajectory_csv
+from ladar_core.scene import builtin_scene
+from ladar_core.scene3d import builtin_scene_3d
 from ladar_core.trajectory import trajectory_from_waypoints
+
+
+def _simulate(*args) -> int:
+    """``ladar simulate ARGS`` in this process; the exit status."""
+    return main(["simulate", *map(str, args)])
 
 
 def _ladar(*args, cwd=None):
@@ -25,22 +33,19 @@ def _ladar(*args, cwd=None):
 
 def test_simulate_writes_robotlaser1_and_truth(tmp_path):
     out, truth = tmp_path / "sim.clf", tmp_path / "sim.tum"
-    status = main(
-        [
-            "simulate",
-            "--scene",
-            "ant",
-            "--trajectory",
-            "ant-loop",
-            "--noise",
-            "0.02",
-            "--seed",
-            "5",
-            "-o",
-            str(out),
-            "--truth",
-            str(truth),
-        ]
+    status = _simulate(
+        "--scene",
+        "ant",
+        "--trajectory",
+        "ant-loop",
+        "--noise",
+        "0.02",
+        "--seed",
+        "5",
+        "-o",
+        out,
+        "--truth",
+        truth,
     )
     assert status == 0
     log = read_carmen(out)
@@ -54,20 +59,17 @@ def test_simulate_writes_robotlaser1_and_truth(tmp_path):
 
 def test_simulate_180_degree_sensor_writes_flaser_at_the_rate_asked(tmp_path):
     out = tmp_path / "lms.clf"
-    status = main(
-        [
-            "simulate",
-            "--scene",
-            "ant",
-            "--trajectory",
-            "ant-loop",
-            "--sensor",
-            "lms-200",
-            "--rate",
-            "5",
-            "-o",
-            str(out),
-        ]
+    status = _simulate(
+        "--scene",
+        "ant",
+        "--trajectory",
+        "ant-loop",
+        "--sensor",
+        "lms-200",
+        "--rate",
+        "5",
+        "-o",
+        out,
     )
     assert status == 0
     log = read_carmen(out)
@@ -87,25 +89,10 @@ def test_same_seed_same_log_other_seed_other_log(tmp_path):
 def test_trajectory_from_csv_and_scene_from_json(tmp_path):
     path = tmp_path / "line.csv"
     write_trajectory_csv(path, trajectory_from_waypoints([(2, 2), (2, 10)], speed=0.5))
-    from ladar_core.io import write_scene
-    from ladar_core.scene import builtin_scene
-
     write_scene(tmp_path / "ant.json", builtin_scene("ant"))
     out = tmp_path / "x.clf"
     assert (
-        main(
-            [
-                "simulate",
-                "--scene",
-                str(tmp_path / "ant.json"),
-                "--trajectory",
-                str(path),
-                "--noise",
-                "0",
-                "-o",
-                str(out),
-            ]
-        )
+        _simulate("--scene", tmp_path / "ant.json", "--trajectory", path, "--noise", "0", "-o", out)
         == 0
     )
     assert len(read_carmen(out)) == 160
@@ -148,24 +135,21 @@ def test_console_script_is_installed():
 
 def test_simulate_3d_profile_writes_full_attitude_truth(tmp_path):
     out, truth = tmp_path / "p3.clf", tmp_path / "p3.tum"
-    status = main(
-        [
-            "simulate",
-            "--scene",
-            "ant",
-            "--trajectory",
-            "profile3",
-            "--mode",
-            "3d",
-            "--rate",
-            "5",
-            "--noise",
-            "0.02",
-            "-o",
-            str(out),
-            "--truth",
-            str(truth),
-        ]
+    status = _simulate(
+        "--scene",
+        "ant",
+        "--trajectory",
+        "profile3",
+        "--mode",
+        "3d",
+        "--rate",
+        "5",
+        "--noise",
+        "0.02",
+        "-o",
+        out,
+        "--truth",
+        truth,
     )
     assert status == 0
     log, tum = read_carmen(out), read_tum(truth)
@@ -177,9 +161,6 @@ def test_simulate_3d_profile_writes_full_attitude_truth(tmp_path):
 
 
 def test_simulate_rejects_a_3d_scene_in_2d_mode(tmp_path):
-    from ladar_core.io import write_scene
-    from ladar_core.scene3d import builtin_scene_3d
-
     path = tmp_path / "ant3d.json"
     write_scene(path, builtin_scene_3d("ant"))
     result = _ladar("simulate", "--scene", path, "--trajectory", "ant-loop", "-o", tmp_path / "x")
@@ -202,22 +183,19 @@ def test_simulate_rejects_a_3d_scene_in_2d_mode(tmp_path):
 def test_odometry_writes_one_pose_per_scan_starting_at_identity(tmp_path):
     log = tmp_path / "sim.clf"
     assert (
-        main(
-            [
-                "simulate",
-                "--scene",
-                "ant",
-                "--trajectory",
-                "ant-loop",
-                "--noise",
-                "0.01",
-                "--rate",
-                "5",
-                "-o",
-                str(log),
-                "--truth",
-                str(tmp_path / "truth.tum"),
-            ]
+        _simulate(
+            "--scene",
+            "ant",
+            "--trajectory",
+            "ant-loop",
+            "--noise",
+            "0.01",
+            "--rate",
+            "5",
+            "-o",
+            log,
+            "--truth",
+            tmp_path / "truth.tum",
         )
         == 0
     )
@@ -230,8 +208,6 @@ def test_odometry_writes_one_pose_per_scan_starting_at_identity(tmp_path):
     np.testing.assert_allclose(est.times, truth.times, atol=1e-6)
     np.testing.assert_array_equal(est.poses_2d()[0], 0.0)
     np.testing.assert_array_equal(est.quaternions[0], [0, 0, 0, 1])
-    from ladar_core.frames import relative
-
     true_rel = relative(truth.poses_2d()[0], truth.poses_2d())
     assert np.hypot(*(est.poses_2d()[-1, :2] - true_rel[-1, :2])) < 0.05
     assert "matched with histogram" in result.stderr
@@ -240,20 +216,17 @@ def test_odometry_writes_one_pose_per_scan_starting_at_identity(tmp_path):
 def test_odometry_skips_bad_lines_and_says_so(tmp_path):
     log = tmp_path / "sim.clf"
     assert (
-        main(
-            [
-                "simulate",
-                "--scene",
-                "ant",
-                "--trajectory",
-                "ant-hover",
-                "--sensor",
-                "lms-200",
-                "--noise",
-                "0.01",
-                "-o",
-                str(log),
-            ]
+        _simulate(
+            "--scene",
+            "ant",
+            "--trajectory",
+            "ant-hover",
+            "--sensor",
+            "lms-200",
+            "--noise",
+            "0.01",
+            "-o",
+            log,
         )
         == 0
     )
@@ -287,24 +260,21 @@ def test_odometry_on_a_missing_or_empty_log_exits_2(tmp_path, content, message):
 def test_odometry_with_every_method_and_a_rate(tmp_path, method):
     log = tmp_path / "lms.clf"
     assert (
-        main(
-            [
-                "simulate",
-                "--scene",
-                "ant",
-                "--trajectory",
-                "ant-loop",
-                "--sensor",
-                "lms-200",
-                "--noise",
-                "0.01",
-                "--rate",
-                "10",
-                "-o",
-                str(log),
-                "--truth",
-                str(tmp_path / "truth.tum"),
-            ]
+        _simulate(
+            "--scene",
+            "ant",
+            "--trajectory",
+            "ant-loop",
+            "--sensor",
+            "lms-200",
+            "--noise",
+            "0.01",
+            "--rate",
+            "10",
+            "-o",
+            log,
+            "--truth",
+            tmp_path / "truth.tum",
         )
         == 0
     )
@@ -314,8 +284,6 @@ def test_odometry_with_every_method_and_a_rate(tmp_path, method):
     estimate, truth = read_tum(out), read_tum(tmp_path / "truth.tum")
     assert len(estimate) == len(truth)  # one pose per input scan, the skipped ones interpolated
     assert f"matched with {method}" in result.stderr
-    from ladar_core.frames import relative
-
     true_rel = relative(truth.poses_2d()[0], truth.poses_2d())
     assert np.all(np.isfinite(estimate.poses_2d()))
     np.testing.assert_array_equal(estimate.poses_2d()[0], 0.0)
