@@ -59,7 +59,16 @@ class OdometryConfig:
     keyframe_quality : float
         A match quality below this starts a new keyframe.
     predict : bool
-        Centre the matcher's search on a constant-velocity prediction (False: on zero motion).
+        Centre the matcher's search on a constant-velocity prediction, the last step (False: on
+        zero motion). The step is not scaled by the time stamps: real logs' stamps jitter and
+        step backwards (the Intel log), and scaling by them made its matches worse.
+    prediction_sigma : float
+        Standard deviation of the constant-velocity prediction's translation, metres per axis:
+        matchers that weigh candidate motions (the histogram matcher) prefer the peak nearest the
+        prediction by this Gaussian, so that a hallway's next door does not win (``inf``: no
+        preference; not used without ``predict``).
+    prediction_sigma_rotation_deg : float
+        The same for the rotation, degrees.
     rotation_window_deg : float, optional
         Rotation search half-width handed to the matcher with the prior (a maximum turn between
         two matched scans); None leaves the matcher's own setting.
@@ -80,6 +89,8 @@ class OdometryConfig:
     keyframe_rotation_deg: float = 10.0
     keyframe_quality: float = 0.3
     predict: bool = True
+    prediction_sigma: float = 0.2
+    prediction_sigma_rotation_deg: float = 5.0
     rotation_window_deg: float | None = None
     deskew_passes: int = 2
 
@@ -90,6 +101,8 @@ class OdometryConfig:
             raise ValueError(f"Expected a stride >= 1, got {self.stride!r}")
         if self.rate is not None and not (math.isfinite(self.rate) and self.rate > 0):
             raise ValueError(f"Expected a positive rate in Hz, got {self.rate!r}")
+        if not (self.prediction_sigma > 0 and self.prediction_sigma_rotation_deg > 0):
+            raise ValueError("Expected positive prediction standard deviations")
         if not 0 <= self.deskew_passes <= 5:
             raise ValueError(f"Expected deskew_passes in 0-5, got {self.deskew_passes!r}")
 
@@ -292,22 +305,42 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
     rotation_window = (
         math.pi if config.rotation_window_deg is None else math.radians(config.rotation_window_deg)
     )
+    sigmas = {}
+    if config.predict:
+        sigmas = {
+            "translation_sigma": config.prediction_sigma,
+            "rotation_sigma": math.radians(config.prediction_sigma_rotation_deg),
+        }
     if progress is not None:
         progress(1)
     for k in range(1, indices.size):
         scan = prepared(k)
-        predicted = compose(poses[k - 1], last_step if config.predict else np.zeros(3))
-        prior = MotionPrior(pose=relative(key_pose, predicted), rotation_window=rotation_window)
+        step = last_step if config.predict else np.zeros(3)
+        predicted = compose(poses[k - 1], step)
+        prior = MotionPrior(
+            pose=relative(key_pose, predicted), rotation_window=rotation_window, **sigmas
+        )
         result = matcher.match(key_scan, scan, prior)
         if not result.usable and config.keyframes and key_scan is not previous_scan:
             step_prior = MotionPrior(
-                pose=relative(poses[k - 1], predicted), rotation_window=rotation_window
+                pose=relative(poses[k - 1], predicted), rotation_window=rotation_window, **sigmas
             )
             fallback = matcher.match(previous_scan, scan, step_prior)
             if fallback.usable:
                 key_scan, key_pose = previous_scan, poses[k - 1]
                 keyframe[k - 1] = True
                 result = fallback
+        if not result.usable and config.predict and np.any(step):
+            # The prediction itself may be what is wrong (a bad step extrapolated): try once
+            # more from the previous scan with no motion predicted.
+            retry = matcher.match(
+                previous_scan, scan, MotionPrior(pose=np.zeros(3), rotation_window=rotation_window)
+            )
+            # A degenerate retry would hold its free direction at zero motion: not a rescue.
+            if retry.usable and not retry.degenerate:
+                key_scan, key_pose = previous_scan, poses[k - 1]
+                keyframe[k - 1] = True
+                result = retry
         results.append(result)
         if result.usable:
             poses[k] = compose(key_pose, result.pose)

@@ -275,3 +275,36 @@ def test_icp_baselines_recover_a_small_motion():
 def test_unknown_matcher_name():
     with pytest.raises(KeyError, match="known matchers"):
         make_matcher("magic")
+
+
+def _posts_hallway(spacing: float) -> Scene2D:
+    """A 2 m wide hallway whose left wall has a 40 cm deep post every ``spacing`` metres: its
+    length repeats with that period, like a row of door frames."""
+    segments = [[(0.0, 0.0), (60.0, 0.0)], [(0.0, 2.0), (60.0, 2.0)]]
+    for x in np.arange(5.0, 55.0, spacing):
+        corners = [(x, 2.0), (x, 1.6), (x + 0.1, 1.6), (x + 0.1, 2.0)]
+        segments += [[corners[i], corners[i + 1]] for i in range(3)]
+    return Scene2D(segments=segments, name="hallway with posts")
+
+
+@pytest.mark.parametrize("predicted", [0.1, 0.75])
+def test_prior_sigma_picks_the_repeat_nearest_the_prediction(predicted):
+    scene = _posts_hallway(0.7)
+    sensor = LD_OEM.replace(max_range=6.0)
+    pose = np.array([30.0, 1.0, 0.0])
+    step = np.array([0.1, 0.02, 0.0])
+    scans = [simulate_scan(scene, sensor, p, noise_sigma=0.0) for p in (pose, compose(pose, step))]
+    prior = MotionPrior(pose=np.array([predicted, 0.0, 0.0]), translation_sigma=0.2)
+    result = HistogramMatcher().match(*scans, prior=prior)
+    assert result.usable and not result.degenerate
+    # The posts repeat every 0.7 m: 0.1 and 0.8 fit equally; the prior decides which.
+    nearest = 0.1 if predicted < 0.4 else 0.8
+    assert result.pose[0] == pytest.approx(nearest, abs=0.01)
+    assert result.pose[1] == pytest.approx(step[1], abs=0.005)
+
+
+def test_prior_standard_deviations_must_be_positive():
+    with pytest.raises(ValueError, match="standard deviations"):
+        MotionPrior(translation_sigma=0.0)
+    with pytest.raises(ValueError, match="standard deviations"):
+        MotionPrior(rotation_sigma=-1.0)

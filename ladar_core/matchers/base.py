@@ -41,11 +41,20 @@ class MotionPrior:
         times the time between the scans).
     translation_window : float
         Largest deviation of the translation from ``pose[:2]`` to search, metres, per axis.
+    translation_sigma : float
+        Standard deviation of the prediction's translation, metres, per axis (``inf``: no
+        preference within the window). A matcher that has several candidate motions weighs them
+        by this Gaussian, so that a repeated structure far from the prediction (the next door
+        along a hallway) does not win over the one near it.
+    rotation_sigma : float
+        Standard deviation of the prediction's rotation, radians (``inf``: none).
     """
 
     pose: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(3))
     rotation_window: float = math.pi
     translation_window: float = math.inf
+    translation_sigma: float = math.inf
+    rotation_sigma: float = math.inf
 
     def __post_init__(self):
         pose = check_poses(self.pose, "prior pose")
@@ -53,6 +62,8 @@ class MotionPrior:
             raise ValueError(f"Expected a prior pose with shape (3,), got {pose.shape}")
         if not self.rotation_window > 0 or not self.translation_window > 0:
             raise ValueError("Expected positive prior windows")
+        if not self.translation_sigma > 0 or not self.rotation_sigma > 0:
+            raise ValueError("Expected positive prior standard deviations")
         object.__setattr__(self, "pose", pose)
 
 

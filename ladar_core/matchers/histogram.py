@@ -213,11 +213,15 @@ class HistogramMatcher(Matcher):
         prior_pose = np.zeros(3) if prior is None else prior.pose
         rotation_window = math.radians(cfg.max_rotation_deg)
         translation_window = min(cfg.max_translation, cfg.window / 4)
+        rotation_sigma = translation_sigma = math.inf
         if prior is not None:
             rotation_window = min(rotation_window, prior.rotation_window)
             translation_window = min(translation_window, prior.translation_window)
+            rotation_sigma, translation_sigma = prior.rotation_sigma, prior.translation_sigma
 
-        psi, rotation_curve, distinctness = self._rotation(ref, cur, prior_pose[2], rotation_window)
+        psi, rotation_curve, distinctness = self._rotation(
+            ref, cur, prior_pose[2], rotation_window, rotation_sigma
+        )
         if psi is None:
             return MatchResult.failure(
                 "the direction histograms share nothing within the rotation window",
@@ -225,7 +229,7 @@ class HistogramMatcher(Matcher):
             )
         alpha = self._main_direction(ref)
         translation, axis_info = self._translation(
-            ref, cur, psi, alpha, prior_pose[:2], translation_window
+            ref, cur, psi, alpha, prior_pose[:2], translation_window, translation_sigma
         )
         diagnostics = {
             "rotation_correlation": rotation_curve,
@@ -265,7 +269,7 @@ class HistogramMatcher(Matcher):
             diagnostics=diagnostics,
         )
 
-    def _rotation(self, ref: _Prepared, cur: _Prepared, centre: float, half_width: float):
+    def _rotation(self, ref: _Prepared, cur: _Prepared, centre: float, half_width: float, sigma):
         cfg = self.config
         n = self._angle_bins
         bin_width = TWO_PI / n
@@ -274,7 +278,9 @@ class HistogramMatcher(Matcher):
         reach = min(int(half_width / bin_width), n // 2)
         window = (round(centre / bin_width) + np.arange(-reach, reach + 1)) % n
         values = curve[window]
-        best = int(np.argmax(values))
+        best = int(
+            np.argmax(_prior_weighted(values, (np.arange(values.size) - reach) * bin_width, sigma))
+        )
         k = int(window[best])
         if not curve[k] > 1e-9 * max(ref.support, 1.0):
             return None, curve, 0.0
@@ -297,7 +303,7 @@ class HistogramMatcher(Matcher):
         alpha = (k + offset) * (math.pi / 2) / n
         return alpha - math.pi / 2 if alpha >= math.pi / 4 else alpha
 
-    def _translation(self, ref, cur, psi, alpha, prior_xy, half_width):
+    def _translation(self, ref, cur, psi, alpha, prior_xy, half_width, sigma):
         """Translation along the main direction (u) and across it (v), both axes at once."""
         cfg = self.config
         c, s = math.cos(psi), math.sin(psi)
@@ -326,7 +332,8 @@ class HistogramMatcher(Matcher):
             np.mod(self._shifts[None, :] - expected[:, None] + cfg.window / 2, cfg.window)
             - cfg.window / 2
         )
-        best = np.argmax(np.where(np.abs(deviation) <= half_width, curves, -np.inf), axis=1)
+        weighted = _prior_weighted(curves, deviation, sigma)
+        best = np.argmax(np.where(np.abs(deviation) <= half_width, weighted, -np.inf), axis=1)
         aligned = np.zeros(2)
         info: dict = {"degenerate_aligned": [False, False]}
         for i, label in enumerate("uv"):
@@ -429,6 +436,15 @@ class HistogramMatcher(Matcher):
             if math.hypot(delta[0], delta[1]) < 3e-4 and abs(delta[2]) < 3e-5:
                 converged = True
                 break
+        if not converged:
+            # Still moving after every iteration: sliding along a weakly constrained direction
+            # (a hallway whose few cross features the correspondences lose), not converging.
+            out["failure"] = (
+                f"point-to-line refinement did not converge in {cfg.refine_iterations} "
+                f"iterations (last step {1e3 * math.hypot(delta[0], delta[1]):.1f} mm)"
+            )
+            out["diagnostics"] = {"refine_history": np.array(history)}
+            return out
         sigma2 = float(robust @ residual**2 / max(total, 1e-12))
         schur = hessian[:2, :2] - np.outer(hessian[:2, 2], hessian[2, :2]) / max(
             hessian[2, 2], 1e-12
@@ -470,6 +486,13 @@ class HistogramMatcher(Matcher):
             },
         )
         return out
+
+
+def _prior_weighted(curve: np.ndarray, deviation: np.ndarray, sigma: float) -> np.ndarray:
+    """A correlation curve weighed by the prior's Gaussian, to choose its peak (not to place it)."""
+    if not math.isfinite(sigma):
+        return curve
+    return np.maximum(curve, 0.0) * np.exp(-0.5 * (deviation / sigma) ** 2)
 
 
 def _flags_from_aligned(degenerate_aligned, alpha: float) -> tuple[bool, bool]:
