@@ -18,11 +18,15 @@ Built-in trajectories
     Straight down the middle of the ``hallway`` scene at 1 m/s for 60 s, heading along it.
 ``room100-point``
     1 s stationary at (10, 10) with heading -45 deg, the pose of Fig 3.2 and 3.3.
+
+:func:`concatenate` flies several trajectories one after the other (the thesis's extended run,
+Profiles 1, 3, 1 and 3), with a smooth transit wherever one does not start where the last ended.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 
 import numpy as np
@@ -35,11 +39,15 @@ __all__ = [
     "Trajectory2D",
     "Trajectory3D",
     "builtin_trajectory",
+    "concatenate",
     "stationary",
     "trajectory_from_waypoints",
 ]
 
 _TIME_TOLERANCE = 1e-9
+_GRAVITY = 9.80665  # m/s^2
+_JOIN_DISTANCE = 0.01  # m
+_JOIN_ANGLE = math.radians(0.5)
 
 
 class TimeSpan:
@@ -358,3 +366,111 @@ def builtin_trajectory(name: str) -> Trajectory2D:
     except KeyError:
         known = ", ".join(BUILTIN_TRAJECTORIES)
         raise KeyError(f"unknown trajectory {name!r}; built-in trajectories: {known}") from None
+
+
+def _min_jerk(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rest-to-rest minimum-jerk progress ``s(u)`` on [0, 1] and its second derivative."""
+    return u**3 * (10 - 15 * u + 6 * u**2), u * (60 - 180 * u + 120 * u**2)
+
+
+def concatenate(segments, *, transit: float = 20.0, rate: float = 100.0, name: str | None = None):
+    """Fly trajectories one after the other.
+
+    Each segment is shifted in time to start where the previous one ends. A segment that starts
+    where the previous one ended (within 1 cm and 0.5 deg, as Profile 2 after Profile 1) follows
+    it directly. Otherwise a transit of ``transit`` seconds is flown in between: position and
+    yaw move from the one pose to the other along a rest-to-rest minimum-jerk profile (yaw along
+    the shorter turn), sampled at ``rate``; for 3D segments, roll and pitch during the transit
+    are those that produce its acceleration (small angles: pitch = forward acceleration / g,
+    roll = -leftward acceleration / g; under 0.1 deg for the 4 m transits between Profiles 1 and
+    3). With the default 20 s, Profiles 1, 3, 1 and 3 (44 s each, Profile 3 starting 4 m east
+    and half a turn from where Profile 1 ends) last 236 s, the thesis's 3 min 56 s.
+
+    Parameters
+    ----------
+    segments : sequence of Trajectory2D or sequence of Trajectory3D
+        At least one; all of one kind.
+    transit : float
+        Seconds of each transit; 0 forbids transits (segments must join).
+    rate : float
+        Samples per second of the transits, Hz.
+    name : str, optional
+        Default: the segments' names joined by ``+``.
+
+    Returns
+    -------
+    Trajectory2D or Trajectory3D
+        Starting at the first segment's start time.
+
+    Raises
+    ------
+    ValueError
+        On no segments, mixed kinds, a bad ``transit`` or ``rate``, or segments that do not
+        join when ``transit`` is 0.
+    """
+    segments = list(segments)
+    if not segments:
+        raise ValueError("Expected at least one trajectory to concatenate, got none")
+    three_d = isinstance(segments[0], Trajectory3D)
+    kind = Trajectory3D if three_d else Trajectory2D
+    if not all(isinstance(seg, kind) for seg in segments):
+        raise ValueError(
+            "Expected trajectories of one kind to concatenate (all Trajectory2D or all "
+            f"Trajectory3D), got {', '.join(type(seg).__name__ for seg in segments)}"
+        )
+    if not (math.isfinite(transit) and transit >= 0):
+        raise ValueError(f"Expected a transit duration >= 0 s, got {transit!r}")
+    if not (math.isfinite(rate) and rate > 0):
+        raise ValueError(f"Expected a positive transit sample rate in Hz, got {rate!r}")
+    name = "+".join(seg.name for seg in segments) if name is None else name
+
+    def parts(seg):  # positions (N, 3), attitudes (N, 3): a 2D pose is ((x, y, 0), (0, 0, psi))
+        if three_d:
+            return np.array(seg.positions), np.array(seg.attitudes)
+        zeros = np.zeros(len(seg))
+        return (
+            np.column_stack([seg.poses[:, :2], zeros]),
+            np.column_stack([zeros, zeros, seg.poses[:, 2]]),
+        )
+
+    first_pos, first_att = parts(segments[0])
+    times, positions, attitudes = [segments[0].times], [first_pos], [first_att]
+    for previous, seg in itertools.pairwise(segments):
+        end_time = float(times[-1][-1])
+        pos_a, att_a = positions[-1][-1], attitudes[-1][-1]
+        pos_b, att_b = parts(seg)
+        turn = float(wrap_angle(att_b[0, 2] - att_a[2]))
+        move = pos_b[0] - pos_a
+        if np.linalg.norm(move) <= _JOIN_DISTANCE and abs(turn) <= _JOIN_ANGLE:
+            times.append(seg.times[1:] - seg.start + end_time)
+            positions.append(pos_b[1:])
+            attitudes.append(att_b[1:])
+            continue
+        if transit == 0:
+            raise ValueError(
+                f"trajectory {seg.name!r} starts {np.linalg.norm(move):.3f} m and "
+                f"{math.degrees(abs(turn)):.1f} deg from where {previous.name!r} ends; "
+                "allow a transit > 0 s to join them"
+            )
+        n = max(round(transit * rate), 2)
+        u = np.arange(1, n) / n
+        progress, accel = _min_jerk(u)
+        yaw = att_a[2] + progress * turn
+        acceleration = move[None, :] * accel[:, None] / transit**2
+        forward = acceleration[:, 0] * np.cos(yaw) + acceleration[:, 1] * np.sin(yaw)
+        left = -acceleration[:, 0] * np.sin(yaw) + acceleration[:, 1] * np.cos(yaw)
+        times.append(end_time + u * transit)
+        positions.append(pos_a + progress[:, None] * move[None, :])
+        attitudes.append(
+            np.column_stack([-np.arctan(left / _GRAVITY), np.arctan(forward / _GRAVITY), yaw])
+            if three_d
+            else np.column_stack([np.zeros_like(yaw), np.zeros_like(yaw), yaw])
+        )
+        times.append(seg.times - seg.start + end_time + transit)
+        positions.append(pos_b)
+        attitudes.append(att_b)
+    t = np.concatenate(times)
+    pos, att = np.concatenate(positions), np.concatenate(attitudes)
+    if three_d:
+        return Trajectory3D(t, pos, att, name=name)
+    return Trajectory2D(t, np.column_stack([pos[:, :2], att[:, 2]]), name=name)

@@ -12,7 +12,9 @@ from ladar_core.scene import builtin_scene
 from ladar_core.trajectory import (
     BUILTIN_TRAJECTORIES,
     Trajectory2D,
+    Trajectory3D,
     builtin_trajectory,
+    concatenate,
     stationary,
     trajectory_from_waypoints,
 )
@@ -308,3 +310,32 @@ def test_room100_point():
     traj = builtin_trajectory("room100-point")
     assert traj.duration == pytest.approx(1.0)
     np.testing.assert_allclose(traj.interpolate(0.5), [10.0, 10.0, math.radians(-45)])
+
+
+# --- concatenation -----------------------------------------------------------------------------
+
+
+def test_concatenate_joins_directly_where_segments_meet():
+    a = trajectory_from_waypoints([(0, 0), (2, 0)], speed=1.0, corner_rounding=0, name="a")
+    b = trajectory_from_waypoints([(2, 0), (4, 0)], speed=1.0, corner_rounding=0, name="b")
+    both = concatenate([a, b], transit=0.0)
+    assert both.name == "a+b" and both.duration == pytest.approx(4.0)
+    np.testing.assert_allclose(both.interpolate(3.0), [3.0, 0.0, 0.0], atol=1e-9)
+    assert len(both) == len(a) + len(b) - 1
+
+
+def test_concatenate_flies_a_min_jerk_transit_between_segments_apart():
+    a = stationary((0.0, 0.0, 0.0), 1.0, name="a")
+    b = stationary((4.0, 0.0, math.pi / 2), 1.0, name="b")
+    both = concatenate([a, b], transit=10.0)
+    assert both.duration == pytest.approx(12.0)
+    np.testing.assert_allclose(both.interpolate(6.0), [2.0, 0.0, math.pi / 4], atol=1e-9)
+    np.testing.assert_allclose(both.interpolate(11.5), [4.0, 0.0, math.pi / 2], atol=1e-9)
+    speed = np.diff(both.poses[:, 0]) / np.diff(both.times)
+    assert speed.max() == pytest.approx(1.875 * 4.0 / 10.0, rel=1e-3)  # min-jerk peak
+    with pytest.raises(ValueError, match=r"starts 4.000 m and 90.0 deg from where 'a' ends"):
+        concatenate([a, b], transit=0.0)
+    with pytest.raises(ValueError, match="of one kind"):
+        concatenate([a, Trajectory3D([0.0, 1.0], np.zeros((2, 3)), np.zeros((2, 3)))])
+    with pytest.raises(ValueError, match="at least one"):
+        concatenate([])
