@@ -15,7 +15,8 @@ them:
 * estimation: :mod:`~ladar_core.matchers` (thesis-exact and improved histogram correlation,
   Open3D ICP), :mod:`~ladar_core.odometry`;
 * files and data: :mod:`~ladar_core.io`, :mod:`~ladar_core.datasets`;
-* analysis: :mod:`~ladar_core.noise`, :mod:`~ladar_core.results`, :mod:`~ladar_core.plotting`.
+* analysis: :mod:`~ladar_core.metrics`, :mod:`~ladar_core.experiments` (Monte Carlo sweeps),
+  :mod:`~ladar_core.noise`, :mod:`~ladar_core.results`, :mod:`~ladar_core.plotting`.
 
 Conventions (frames, angles, poses) are stated once in :mod:`~ladar_core.frames`. Open3D is
 imported only by :mod:`~ladar_core.open3d_support`, lazily.

@@ -1,0 +1,288 @@
+"""Tests for ladar_core.experiments: trials, seeded sweeps on executors, the cache, statistics."""
+
+import concurrent.futures
+import dataclasses
+import logging
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from ladar_core import experiments
+from ladar_core.experiments import (
+    THESIS_ODOMETRY,
+    Trial,
+    cache_key,
+    final_errors,
+    grid,
+    run_trial,
+    summarize,
+    sweep,
+    trial_seeds,
+)
+from ladar_core.frames import relative
+from ladar_core.odometry import OdometryConfig
+from ladar_core.quadrotor import builtin_profile, check_clearance
+from ladar_core.scene import builtin_scene
+from ladar_core.trajectory import Trajectory3D, builtin_trajectory
+
+# Short runs: 2 s of the ant loop (20 scans at 10 Hz) with the fast thesis-exact matcher.
+SMALL = Trial(trajectory="ant-loop", duration=2.0, noise=0.02, filter_setting=10)
+QUIET = {"progress": False, "cache_dir": False}
+
+
+def numbers(frame: pd.DataFrame) -> pd.DataFrame:
+    return frame[["setting", "replicate", "seed", "time", "ex", "ey", "eheading"]]
+
+
+# --- one trial ----------------------------------------------------------------------------------
+
+
+def test_noise_free_trial_has_the_true_poses_and_tiny_errors():
+    trial = Trial(trajectory="ant-loop", duration=5.0, noise=0.0, matcher="histogram")
+    frame = run_trial(trial)
+    assert len(frame) == 50  # 10 Hz for 5 s, scans wholly inside the flight
+    truth = builtin_trajectory("ant-loop")
+    stamps = frame["time"].to_numpy()
+    anchored = relative(truth.interpolate(0.0), truth.interpolate(stamps))
+    np.testing.assert_allclose(frame[["x_true", "y_true"]], anchored[:, :2], atol=1e-9)
+    np.testing.assert_allclose(frame["heading_true"], anchored[:, 2], atol=1e-9)
+    assert frame["x_true"].iloc[-1] > 3.0  # it really flew (about 5 m)
+    np.testing.assert_allclose(frame["ex"], frame["x_est"] - frame["x_true"], atol=1e-12)
+    np.testing.assert_allclose(frame["epos"], np.hypot(frame["ex"], frame["ey"]))
+    assert frame["epos"].max() < 0.02
+    assert np.degrees(frame["eheading"].abs().max()) < 0.2
+    assert frame["usable"].all()
+    assert frame.loc[0, ["ex", "ey", "eheading"]].abs().max() < 1e-12
+    assert (frame["trajectory"] == "ant-loop").all() and (frame["seed"] == -1).all()
+
+
+def test_update_rate_selects_scans_from_the_10_hz_scanner():
+    frame = run_trial(dataclasses.replace(SMALL, rate=5.0, seed=3))
+    np.testing.assert_allclose(np.diff(frame["time"]), 0.2, atol=1e-9)
+    np.testing.assert_array_equal(frame["scan"], np.arange(0, 20, 2))
+
+
+def test_3d_mode_of_a_level_flight_equals_2d_and_tilt_changes_it():
+    # A level flight (zero roll and pitch) through the extruded scene sees what the planar
+    # simulation sees; the quadrotor's own attitude changes the numbers.
+    loop = builtin_trajectory("ant-loop")
+    keep = loop.times <= 2.0
+    level = Trajectory3D(
+        loop.times[keep],
+        np.column_stack([loop.poses[keep, :2], np.full(keep.sum(), 1.5)]),
+        np.column_stack([np.zeros((keep.sum(), 2)), loop.poses[keep, 2]]),
+        name="level",
+    )
+    base = dataclasses.replace(SMALL, trajectory=level, seed=11)
+    flat, tilted = run_trial(base), run_trial(dataclasses.replace(base, mode="3d"))
+    columns = ["x_true", "y_true", "ex", "ey", "eheading"]
+    np.testing.assert_allclose(tilted[columns], flat[columns], atol=1e-9)
+    flight = dataclasses.replace(base, trajectory="profile1", duration=4.0)
+    in_3d = run_trial(dataclasses.replace(flight, mode="3d"))
+    assert not np.allclose(in_3d["ex"], run_trial(flight)["ex"], atol=1e-4)
+    levelled = run_trial(dataclasses.replace(flight, mode="3d", level=True))
+    assert levelled["level"].all() and not np.allclose(levelled["ex"], in_3d["ex"], atol=1e-6)
+
+
+def test_extended_run_is_p1_p3_p1_p3_with_transits():
+    trial = Trial(trajectory="Profile1 + profile3+profile1+profile3", duration=1.0, seed=1)
+    assert trial.trajectory == "profile1+profile3+profile1+profile3"
+    flight = experiments._named_trajectory(trial.trajectory)
+    assert flight.duration == pytest.approx(236.0)  # the thesis's 3 min 56 s
+    steps = np.linalg.norm(np.diff(flight.positions, axis=0), axis=1)
+    assert steps.max() < 0.05  # continuous at 100 Hz (under 5 m/s)
+    p1, p3 = builtin_profile("profile1").trajectory, builtin_profile("profile3").trajectory
+    np.testing.assert_allclose(flight.interpolate(64.0)[0], p3.positions[0], atol=1e-9)
+    np.testing.assert_allclose(flight.interpolate(128.0)[0], p1.positions[0], atol=1e-9)
+    assert check_clearance(flight, builtin_scene("ant"), min_clearance=0.5) > 0.5
+
+
+# --- bad input ----------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"scene": "moon"}, "unknown scene 'moon'"),
+        ({"trajectory": "profile9"}, "unknown trajectory 'profile9'"),
+        ({"trajectory": "profile1+ant-loop"}, "cannot join"),
+        ({"trajectory": "ant-loop", "mode": "3d"}, "needs a flight"),
+        ({"matcher": "magic"}, "unknown matcher 'magic'"),
+        ({"matcher_settings": {"window": -1.0}}, "bad settings for matcher"),
+        ({"matcher": "icp", "filter_setting": 5}, "takes no filter"),
+        ({"noise": -0.01}, "noise >= 0"),
+        ({"noise": math.nan}, "finite number for noise"),
+        ({"rate": 20.0}, r"update rate in \(0, 10\] Hz"),
+        ({"rate": 0.0}, "update rate"),
+        ({"sensor": "lidar-x"}, "unknown sensor"),
+        ({"mode": "4d"}, "mode '2d' or '3d'"),
+        ({"odometry": OdometryConfig(rate=5.0)}, "Trial.rate"),
+        ({"level": True}, "needs mode='3d'"),
+        ({"duration": 0.0}, "positive duration"),
+    ],
+)
+def test_bad_trials_raise_clear_errors(changes, message):
+    with pytest.raises(ValueError, match=message):
+        dataclasses.replace(SMALL, **changes)
+
+
+def test_bad_sweeps_raise_before_any_work(monkeypatch):
+    def refuse(trial):
+        raise AssertionError("no trial should run")
+
+    monkeypatch.setattr(experiments, "run_trial", refuse)
+    with pytest.raises(ValueError, match="noise >= 0"):
+        sweep({"noise": [0.02, -1.0]}, root_seed=1, **QUIET)
+    with pytest.raises(ValueError, match="derives the seeds"):
+        sweep(dataclasses.replace(SMALL, seed=4), root_seed=1, **QUIET)
+    with pytest.raises(ValueError, match="trials_per_setting"):
+        sweep(SMALL, trials_per_setting=0, root_seed=1, **QUIET)
+    with pytest.raises(ValueError, match="root seed"):
+        sweep(SMALL, root_seed=-3, **QUIET)
+    with pytest.raises(ValueError, match="unknown Trial field"):
+        grid(SMALL, speed=[1, 2])
+    with pytest.raises(ValueError, match="needs a seed"):
+        run_trial(SMALL)
+
+
+# --- seeds and executors ------------------------------------------------------------------------
+
+
+def test_same_root_seed_same_numbers_and_a_different_one_differs():
+    settings = grid(SMALL, filter_setting=[5, 10])
+    first = sweep(settings, trials_per_setting=3, root_seed=7, **QUIET)
+    again = sweep(settings, trials_per_setting=3, root_seed=7, **QUIET)
+    pd.testing.assert_frame_equal(first, again)
+    assert len(first) == 2 * 3 * 20
+    assert first.groupby("setting")["seed"].nunique().tolist() == [3, 3]
+    assert first["seed"].nunique() == 6  # independent trials unless common_seeds
+    other = sweep(settings, trials_per_setting=3, root_seed=8, **QUIET)
+    assert not np.allclose(first["ex"], other["ex"])
+    # A setting's trials do not depend on what else is in the sweep, nor on the order.
+    alone = sweep(settings[1], trials_per_setting=3, root_seed=7, **QUIET)
+    pd.testing.assert_frame_equal(
+        numbers(alone), numbers(first[first["filter_setting"] == 10]).reset_index(drop=True)
+    )
+    common = trial_seeds(settings[0], 3, 7, common_seeds=True)
+    assert common == trial_seeds(settings[1], 3, 7, common_seeds=True)
+    assert common != trial_seeds(settings[0], 3, 7)
+
+
+def test_serial_process_pool_and_dask_give_identical_numbers():
+    distributed = pytest.importorskip("distributed")
+    settings = grid(SMALL, rate=[10.0, 5.0])
+    kwargs = {"trials_per_setting": 3, "root_seed": 2024, **QUIET}
+    serial = sweep(settings, **kwargs)
+    with concurrent.futures.ProcessPoolExecutor(2) as pool:
+        pooled = sweep(settings, executor=pool, **kwargs)
+    pd.testing.assert_frame_equal(serial, pooled)
+    for name in ("distributed", "distributed.scheduler", "distributed.worker", "tornado"):
+        logging.getLogger(name).setLevel(logging.ERROR)
+    with (
+        distributed.LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        dask = sweep(settings, executor=client.get_executor(), **kwargs)
+    pd.testing.assert_frame_equal(serial, dask)
+
+
+# --- cache --------------------------------------------------------------------------------------
+
+
+def test_cache_reuses_trials_and_misses_on_a_changed_parameter(tmp_path, monkeypatch):
+    kwargs = {"trials_per_setting": 2, "root_seed": 3, "progress": False, "cache_dir": tmp_path}
+    first = sweep(SMALL, **kwargs)
+    assert first.attrs["computed"] == 2 and first.attrs["cached"] == 0
+    files = sorted(tmp_path.glob("*.pkl"))
+    assert len(files) == 2 and not list(tmp_path.glob("*.tmp"))
+    stamps = [f.stat().st_mtime_ns for f in files]
+    calls = []
+    real = experiments.run_trial
+    monkeypatch.setattr(experiments, "run_trial", lambda t: calls.append(t) or real(t))
+    second = sweep(dataclasses.replace(SMALL, label="again"), **kwargs)
+    assert calls == [] and second.attrs["cached"] == 2
+    assert (second["label"] == "again").all()
+    pd.testing.assert_frame_equal(first.drop(columns="label"), second.drop(columns="label"))
+    assert [f.stat().st_mtime_ns for f in files] == stamps
+    changed = sweep(dataclasses.replace(SMALL, noise=0.03), **kwargs)
+    assert len(calls) == 2 and changed.attrs["computed"] == 2
+    assert not np.allclose(changed["ex"], first["ex"])
+    assert len(list(tmp_path.glob("*.pkl"))) == 4
+
+
+def test_cache_key_covers_parameters_objects_and_version(monkeypatch):
+    trial = dataclasses.replace(SMALL, seed=1)
+    assert cache_key(trial) == cache_key(dataclasses.replace(trial, label="x", replicate=4))
+    assert cache_key(trial) != cache_key(dataclasses.replace(trial, seed=2))
+    assert cache_key(trial) != cache_key(dataclasses.replace(trial, rate=5))
+    assert cache_key(trial) == cache_key(dataclasses.replace(trial, noise=0.020))
+    by_object = dataclasses.replace(trial, trajectory=builtin_trajectory("ant-loop"))
+    assert cache_key(by_object) == cache_key(
+        dataclasses.replace(trial, trajectory=builtin_trajectory("ant-loop"))
+    )
+    assert cache_key(by_object) != cache_key(trial)
+    thesis = dataclasses.replace(trial, odometry=THESIS_ODOMETRY)
+    assert cache_key(thesis) != cache_key(trial)  # explicit config vs the matcher's default
+    before = cache_key(trial)
+    monkeypatch.setattr(experiments, "__version__", "99.0")
+    assert cache_key(trial) != before
+
+
+# --- statistics ---------------------------------------------------------------------------------
+
+
+def synthetic():
+    # Two trials of one setting, 3 poses over one minute; ex grows 0 -> 0.1 / 0.3 m.
+    rows = []
+    for replicate, end in ((0, 0.1), (1, 0.3)):
+        for t, share in ((0.0, 0.0), (30.0, 0.5), (60.0, 1.0)):
+            rows.append(
+                {
+                    "matcher": "thesis",
+                    "replicate": replicate,
+                    "seed": replicate + 10,
+                    "time": t,
+                    "ex": end * share,
+                    "ey": -end * share,
+                    "epos": math.hypot(end, end) * share,
+                    "eheading": math.radians(2.0) * share,
+                    "usable": t != 30.0 or replicate == 0,
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def test_summarize_gives_mean_and_sigma_over_trials_at_each_time():
+    out = summarize(synthetic(), by="matcher")
+    assert out["time"].tolist() == [0.0, 30.0, 60.0] and (out["trials"] == 2).all()
+    np.testing.assert_allclose(out["ex_mean"], [0.0, 0.1, 0.2])
+    np.testing.assert_allclose(out["ex_std"], [0.0, np.std([0.05, 0.15], ddof=1), 0.1414213562])
+    np.testing.assert_allclose(out["ey_mean"], [0.0, -0.1, -0.2])
+    np.testing.assert_allclose(out["usable_share"], [1.0, 0.5, 1.0])
+
+
+def test_final_errors_and_growth_per_minute():
+    per_trial, over = final_errors(synthetic(), by=["matcher"])
+    np.testing.assert_allclose(per_trial["ex"], [0.1, 0.3])
+    np.testing.assert_allclose(per_trial["duration_min"], 1.0)
+    np.testing.assert_allclose(per_trial["ey_per_min"], [0.1, 0.3])
+    assert per_trial["unusable"].tolist() == [0, 1]
+    row = over.iloc[0]
+    assert row["trials"] == 2
+    assert row["ex_mean"] == pytest.approx(0.2) and row["ey_mean"] == pytest.approx(-0.2)
+    assert row["ey_abs_mean"] == pytest.approx(0.2)
+    assert row["ex_std"] == pytest.approx(math.sqrt(0.02))
+    assert row["ex_std_per_min"] == pytest.approx(math.sqrt(0.02))
+    assert row["eheading_per_min_mean"] == pytest.approx(math.radians(2.0))
+    _, overall = final_errors(synthetic())
+    assert overall.loc[0, "ex_mean"] == pytest.approx(0.2)
+    with pytest.raises(ValueError, match="lacks the columns"):
+        summarize(synthetic().drop(columns="ex"))
