@@ -174,6 +174,10 @@ class Trial:
         for the ``thesis`` matcher, ``OdometryConfig()`` for the others.
     level : bool
         Level every scan with the true roll and pitch before matching (an ideal INS; 3D only).
+    in_scan_motion : bool
+        Each beam from the pose at its own time (True, as a real scanner) or every beam of a scan
+        from the pose at its first beam (False: a snapshot scan, as the thesis's simulation
+        appears to have drawn them — see chapter 4).
     duration : float, optional
         Fly only the first ``duration`` seconds of the trajectory (quick runs, tests).
     seed : int, optional
@@ -201,6 +205,7 @@ class Trial:
     matcher_settings: Mapping | tuple = ()
     odometry: OdometryConfig | None = None
     level: bool = False
+    in_scan_motion: bool = True
     duration: float | None = None
     seed: int | None = None
     label: str = ""
@@ -511,11 +516,20 @@ def _simulate(trial: Trial, rng):
             scene = builtin_scene_3d(scene)
         elif isinstance(scene, Scene2D):
             scene = extrude(scene)
-        run = simulate_run_3d(scene, traj, sensor, noise_sigma=trial.noise, rng=rng)
+        run = simulate_run_3d(
+            scene,
+            traj,
+            sensor,
+            noise_sigma=trial.noise,
+            rng=rng,
+            in_scan_motion=trial.in_scan_motion,
+        )
         return run.scans, run.truth.to_2d(), traj
     scene = builtin_scene(trial.scene) if isinstance(trial.scene, str) else trial.scene
     planar = traj.to_2d() if isinstance(traj, Trajectory3D) else traj
-    run = simulate_run(scene, planar, sensor, noise_sigma=trial.noise, rng=rng)
+    run = simulate_run(
+        scene, planar, sensor, noise_sigma=trial.noise, rng=rng, in_scan_motion=trial.in_scan_motion
+    )
     return run.scans, run.truth, None
 
 
@@ -543,6 +557,7 @@ def _describe(trial: Trial) -> dict:
         "matcher_settings": ",".join(f"{k}={v!r}" for k, v in trial.matcher_settings),
         "odometry": ",".join(changed),
         "level": trial.level,
+        "in_scan_motion": trial.in_scan_motion,
         "seed": -1 if trial.seed is None else trial.seed,
     }
 
@@ -562,7 +577,7 @@ def run_trial(trial: Trial) -> pd.DataFrame:
         and of the trial; ``label``, ``replicate``, ``scene``, ``trajectory``, ``sensor``,
         ``noise`` (m), ``mode``, ``rate`` (Hz), ``filter_setting``, ``matcher``,
         ``matcher_settings`` and ``odometry`` (the non-default settings as ``name=value``
-        text), ``level``, ``seed`` (-1: none)); ``scan`` (index
+        text), ``level``, ``in_scan_motion``, ``seed`` (-1: none)); ``scan`` (index
         in the simulated sequence), ``time`` (s since the first scan); the true and the
         estimated pose ``x_true, y_true, heading_true, x_est, y_est, heading_est`` (m, rad), both
         relative to their first pose; the errors ``ex, ey`` (m), ``epos = hypot(ex, ey)`` (m),

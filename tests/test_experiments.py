@@ -286,3 +286,16 @@ def test_final_errors_and_growth_per_minute():
     assert overall.loc[0, "ex_mean"] == pytest.approx(0.2)
     with pytest.raises(ValueError, match="lacks the columns"):
         summarize(synthetic().drop(columns="ex"))
+
+
+def test_snapshot_scans_remove_the_in_scan_motion_error_of_the_thesis_matcher():
+    moving = Trial(trajectory="ant-loop", duration=20.0, noise=0.0, filter_setting=10)
+    snapshot = dataclasses.replace(moving, in_scan_motion=False)
+    assert cache_key(moving) != cache_key(snapshot)
+    with_motion, without = run_trial(moving), run_trial(snapshot)
+    assert with_motion["in_scan_motion"].all() and not without["in_scan_motion"].any()
+    # Beams taken over a 0.1 s sweep while flying and turning skew every scan; the thesis
+    # matcher, which assumes one pose per scan, ends 20 s of the loop over a metre off with them
+    # (measured 1.23 m) and about 5 cm off without.
+    assert with_motion["epos"].iloc[-1] > 0.5
+    assert without["epos"].iloc[-1] < 0.1
