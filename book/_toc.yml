@@ -1,8 +1,11 @@
 format: jb-book
-root: intro
+root: index
 parts:
   - caption: "Chapter 3 — the method"
     chapters:
       - file: 01_scanner_simulation
       - file: 02_frames_and_flight
       - file: 03_histogram_method
+  - caption: "Chapter 4 — real data"
+    chapters:
+      - file: 10_real_data

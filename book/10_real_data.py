@@ -1,0 +1,871 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Real data: the Intel and ACES logs
+#
+# Thesis section 4.2 takes the LD-OEM 1000 off the simulator: hundreds of real scans saved in
+# MATLAB show dropped frames (Fig 4.14, 9–9.5 scans per second instead of 10), and a cart run
+# through the ANT Center, tracked by a Trimble S6 total station, ends "about 40 cm" off "after 1
+# minute" with the best settings, 10 Hz and filter 15 (Fig 4.19–4.22). We have neither the
+# scanner, the room nor the total station. This chapter runs the package's laser odometry on two
+# public logs instead, scored by a published metric, and reads their time stamps the way the
+# thesis read its own.
+#
+# What stands in for what:
+#
+# * **The cart run in the ANT Center** is the Intel Research Lab log (Seattle, D. Hähnel; 13631
+#   scans over 45 min) and the ACES building log (Austin, P. Beeson; 7374 scans over 23 min).
+#   Both are SICK LMS scanners: 180° at 1°, 180 beams, against the LD-OEM's 360° at 0.5°.
+# * **The Trimble S6** is the set of reference relations of Kümmerle et al. (2009), "On
+#   measuring the accuracy of SLAM algorithms": true relative motions between pairs of scan time
+#   stamps. The metric takes, for each relation, the estimated motion between the same two scans
+#   and reports the mean ± σ of the translational and rotational error of the one against the
+#   other (`ladar_core.metrics.relation_errors`).
+# * **The thesis's estimator** is run as pure laser odometry: each matcher of the package over
+#   the scans in file order, the log's wheel odometry never an input (`ladar_core.odometry`).
+#   The wheel odometry is scored with the same metric for reference.
+#
+# The logs are not part of the repository; `ladar_core.datasets` finds them (or downloads them)
+# and checks their SHA-256.
+
+# %% tags=["parameters"]
+SEED = 2011
+QUICK = False
+QUICK_SCANS = 1500
+MAP_POINTS = 60000
+RATES_HZ = (5.0, 1.0)
+RESULTS_DIR = "../build/full/results"
+
+# %%
+import dataclasses
+import itertools
+import math
+import time
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+from ladar_core import datasets
+from ladar_core.frames import compose, relative
+from ladar_core.io import read_carmen
+from ladar_core.matchers import MATCHERS, make_matcher
+from ladar_core.metrics import Relations, read_relations, relation_errors
+from ladar_core.odometry import OdometryConfig, run_odometry
+from ladar_core.plotting import use_book_style
+from ladar_core.results import write_results
+from ladar_core.timestamps import analyse_timestamps
+
+use_book_style()
+rng = np.random.default_rng(SEED)
+results = {"seed": SEED, "quick": QUICK}
+LOGS = {"intel": "Intel Research Lab", "aces": "ACES building"}
+DEFAULT = "histogram"  # what `ladar odometry` uses unless told otherwise
+# The thesis-exact matcher runs as the thesis ran it: filter 15, every scan against the one
+# before, no motion prediction, no keyframes. The others use the package's odometry defaults.
+CONFIGS = {
+    "thesis": (
+        "thesis-exact, filter 15",
+        {"filter_setting": 15},
+        OdometryConfig(keyframes=False, predict=False, deskew_passes=0),
+    ),
+    "histogram": ("improved histogram (default)", {}, OdometryConfig()),
+    "icp": ("ICP point-to-plane (Open3D)", {}, OdometryConfig()),
+    "lines": ("line features", {}, OdometryConfig()),
+}
+CONFIGS = {key: value for key, value in CONFIGS.items() if key in MATCHERS}
+# Kümmerle et al. (2009), "scan matching" row, translational error (m): mean, sigma.
+KUMMERLE_SCAN_MATCHING = {"intel": (0.220, 0.296), "aces": (0.173, 0.614)}
+SHORT_SPAN = 10.0  # seconds: the relations that measure local accuracy
+
+
+def stamp_keys(times):
+    """Time stamps as the relation metric matches them: to the microsecond."""
+    return np.round(np.asarray(times, dtype=float), 6)
+
+
+def relations_among(relations, times):
+    """The relations whose two stamps are both among ``times``."""
+    keys = stamp_keys(times)
+    keep = np.isin(stamp_keys(relations.t1), keys) & np.isin(stamp_keys(relations.t2), keys)
+    return Relations(relations.t1[keep], relations.t2[keep], relations.motion[keep])
+
+
+def scores(errors):
+    """Full and short-span summaries of a RelationErrors."""
+    return {"all": errors.summary(), "short": errors.within(SHORT_SPAN).summary()}
+
+
+print("matchers run:", ", ".join(CONFIGS))
+
+# %% [markdown]
+# ## The logs and their relations
+#
+# Both logs are read whole. In quick mode the odometry runs on the first `QUICK_SCANS` scans of
+# each log only, and is scored on the relations whose two stamps both fall among those scans;
+# the time stamps and the relations' spans are always those of the whole files.
+
+# %%
+logs, relations_all, relations = {}, {}, {}
+for name in LOGS:
+    logs[name] = read_carmen(datasets.fetch(f"radish/{name}.clf.bz2"))
+    relations_all[name] = read_relations(datasets.fetch(f"radish/{name}.relations"))
+n_used = {name: min(len(log), QUICK_SCANS) if QUICK else len(log) for name, log in logs.items()}
+for name, log in logs.items():
+    relations[name] = relations_among(relations_all[name], log.times[: n_used[name]])
+overview = pd.DataFrame(
+    {
+        LOGS[name]: {
+            "scans": len(log),
+            "duration (min)": (log.times.max() - log.times[0]) / 60,
+            "beams per scan": len(log.scans[0]),
+            "no-return range (m)": log.scans[0].max_range,
+            "relations in the file": len(relations_all[name]),
+            "scans used here": n_used[name],
+            "relations scored here": len(relations[name]),
+        }
+        for name, log in logs.items()
+    }
+)
+results["logs"] = {
+    name: {
+        "scans": len(log),
+        "scans_used": n_used[name],
+        "relations_file": len(relations_all[name]),
+        "relations_scored": len(relations[name]),
+        "duration_s": float(log.times.max() - log.times[0]),
+    }
+    for name, log in logs.items()
+}
+overview.round(1)
+
+# %% [markdown]
+# ## Time stamps and dropped scans (Fig 4.14)
+#
+# The thesis found its 10 Hz scanner delivering 9–9.5 scans per second: some frames started
+# 200 ms after the one before instead of 100 ms. `ladar_core.timestamps.analyse_timestamps`
+# measures the same on any log: the typical (median) interval between forward-going stamps gives
+# the nominal rate, a gap of k typical intervals counts k − 1 dropped scans, and the effective
+# rate is the number of scans over the time they span.
+
+# %%
+stamps = {name: analyse_timestamps(log.times) for name, log in logs.items()}
+fig, axes = plt.subplots(2, 2, figsize=(12, 7.5))
+for column, (name, report) in enumerate(stamps.items()):
+    ax = axes[0, column]
+    intervals = report.intervals
+    ax.hist(intervals, bins=np.arange(-1.0, 2.0, 0.01), color="tab:blue")
+    ax.axvline(report.median_interval, color="tab:red", linestyle="--", label="median interval")
+    ax.axvline(
+        1 / report.effective_rate, color="tab:green", linestyle=":", label="1 / effective rate"
+    )
+    ax.set_yscale("log")
+    ax.set_xlim(-1.0, 2.0)
+    ax.set_xlabel("interval between consecutive scan stamps (s)")
+    ax.set_ylabel("intervals per 10 ms bin")
+    ax.set_title(
+        f"{LOGS[name]}: nominal {report.nominal_rate:.2f} Hz, "
+        f"effective {report.effective_rate:.2f} Hz"
+    )
+    ax.legend(loc="upper right", fontsize=8)
+    ax = axes[1, column]
+    first = 200
+    t = logs[name].times[:first]
+    ax.plot(np.arange(first), t - t[0], ".-", markersize=3, linewidth=0.6)
+    back = np.flatnonzero(np.diff(t) < 0) + 1
+    ax.plot(back, t[back] - t[0], "rv", markersize=6, label="stamp earlier than the one before")
+    ax.set_xlabel("scan number")
+    ax.set_ylabel("scan time stamp − first (s)")
+    ax.set_title(f"{LOGS[name]}: the first {first} stamps (cf. Fig 4.14)")
+    ax.legend(loc="upper left", fontsize=8)
+fig.tight_layout()
+plt.show()
+results["timestamps"] = {}
+for name, report in stamps.items():
+    summary = report.summary()
+    intervals = report.intervals
+    summary["share_under_10ms"] = float(np.mean((intervals >= 0) & (intervals < 0.01)))
+    summary["largest_step_back_s"] = float(-intervals.min()) if report.reversals else 0.0
+    results["timestamps"][name] = summary
+stamp_table = pd.DataFrame(
+    {
+        "thesis (LD-OEM 1000)": ["10", "9–9.5", "gaps of 200 ms", "—", "—"],
+        **{
+            LOGS[name]: [
+                f"{s['nominal_rate_hz']:.2f}",
+                f"{s['effective_rate_hz']:.2f}",
+                f"{s['dropped_scans']} in {s['gaps']} gaps",
+                f"{100 * s['share_under_10ms']:.1f} %",
+                f"{s['reversals']} (up to {s['largest_step_back_s']:.2f} s)",
+            ]
+            for name, s in results["timestamps"].items()
+        },
+    },
+    index=[
+        "nominal rate (Hz)",
+        "effective rate (Hz)",
+        "dropped scans",
+        "intervals under 10 ms",
+        "stamps stepping back",
+    ],
+)
+stamp_table
+
+# %% [markdown]
+# Look at the two histograms. ACES's intervals take a handful of discrete values (its stamps
+# fall on a fixed tick); the median one is the nominal period, and the intervals of 1.5 medians
+# or more are the gaps where scans went missing, the counterpart of the thesis's 200 ms gaps at a
+# 100 ms period. Its effective rate sits below the nominal one for the same reason as the
+# thesis's 9–9.5 Hz. Intel is different: a large share of its intervals are a millisecond
+# long, the rest spread over a second, and a few are negative. Its stamps (`ipc_timestamp`) are
+# the times at which the logging process received the scans, which came in bursts; the "dropped
+# scans" count of a log like that counts waiting, not loss, and only the effective rate means
+# what it says.
+#
+# ### Intel's backward time stamps: flagged, not an error
+#
+# The issue that asked for this chapter wanted a log whose time stamps go backwards to be
+# refused. Intel's are, and the file order is nevertheless the true one: the wheel odometry
+# logged with each scan runs smoothly in file order and zig-zags when the scans are sorted by
+# stamp. So the package departs from that goal on purpose and documents it
+# (`ladar_core.scan.ScanSequence`): scans stay in file order, each keeps its own stamp,
+# `ScanSequence.time_reversals` lists the steps back, `ladar odometry` says how many there are,
+# and choosing scans by rate never counts a step back as time passing.
+
+# %%
+intel = logs["intel"]
+order = np.argsort(intel.times, kind="stable")
+
+
+def path_length(poses):
+    return float(np.hypot(*np.diff(poses[:, :2], axis=0).T).sum())
+
+
+reversed_at = intel.scans.time_reversals
+touching = np.isin(stamp_keys(relations_all["intel"].t1), stamp_keys(intel.times[reversed_at]))
+touching |= np.isin(stamp_keys(relations_all["intel"].t2), stamp_keys(intel.times[reversed_at]))
+results["intel_reversals"] = {
+    "reversals": int(reversed_at.size),
+    "odometry_path_file_order_m": path_length(intel.robot_poses),
+    "odometry_path_stamp_order_m": path_length(intel.robot_poses[order]),
+    "relations_backwards": int(np.sum(relations_all["intel"].t2 < relations_all["intel"].t1)),
+    "relations_touching_reversed_scans": int(touching.sum()),
+}
+r = results["intel_reversals"]
+print(
+    f"Intel: {r['reversals']} scans stamped earlier than the scan before them. The wheel "
+    f"odometry's path is {r['odometry_path_file_order_m']:.0f} m in file order and "
+    f"{r['odometry_path_stamp_order_m']:.0f} m in stamp order (the sorted order jumps back and "
+    f"forth). {r['relations_touching_reversed_scans']} reference relations use such a scan, "
+    f"{r['relations_backwards']} run from a later stamp to an earlier one; all are kept."
+)
+
+# %% [markdown]
+# ## Pure laser odometry with every matcher
+#
+# Each matcher runs over the scans in file order (all of them, or the quick-mode prefix); the
+# poses start at the identity. The thesis-exact matcher matches every scan against the one
+# before with filter 15, the thesis's best setting on real data; the improved histogram matcher
+# (the default of `ladar odometry`) and the others use the package's odometry defaults: a
+# constant-velocity prior, keyframes held while they still match.
+
+# %%
+runs = {name: {} for name in LOGS}
+for name, log in logs.items():
+    scans = log.scans[: n_used[name]]
+    for key, (_, settings, config) in CONFIGS.items():
+        matcher = make_matcher(key, **settings)
+        started = time.perf_counter()
+        result = run_odometry(scans, matcher, config)
+        seconds = time.perf_counter() - started
+        runs[name][key] = {"result": result, "seconds": seconds}
+        print(
+            f"{LOGS[name]:<19} {key:<10} {len(scans)} scans in {seconds:5.1f} s "
+            f"({len(scans) / seconds:5.0f} scans/s), {result.n_unusable} unusable matches"
+        )
+
+# %% [markdown]
+# ## The error tables
+#
+# Each row below scores one estimate on the relations (all of them, and those spanning at most
+# 10 s), as mean ± σ of the translational (m) and rotational (deg) error. Kümmerle's "scan
+# matching" row is the published anchor (the data README gives its translational numbers only);
+# the wheel-odometry rows score the `x y θ` fields of the logs' own `FLASER` lines with the same
+# code, which reproduces the README's numbers for the whole logs (tests/test_metrics.py).
+
+# %%
+errors = {name: {} for name in LOGS}
+results["relations"] = {name: {} for name in LOGS}
+for name, log in logs.items():
+    for key, run in runs[name].items():
+        result = run["result"]
+        errors[name][key] = relation_errors(result.times, result.poses, relations[name])
+        results["relations"][name][key] = {
+            **scores(errors[name][key]),
+            "scans": int(result.indices.size),
+            "unusable": result.n_unusable,
+            "degenerate": result.n_degenerate,
+            "seconds": run["seconds"],
+            "scans_per_s": result.indices.size / run["seconds"],
+        }
+    n = n_used[name]
+    errors[name]["wheel"] = relation_errors(log.times[:n], log.robot_poses[:n], relations[name])
+    results["relations"][name]["wheel"] = scores(errors[name]["wheel"])
+
+
+def mean_sd(summary, what, unit, digits):
+    mean, sd = summary[f"{what}_mean_{unit}"], summary[f"{what}_std_{unit}"]
+    return f"{mean:.{digits}f} ± {sd:.{digits}f}"
+
+
+rows = []
+for name in LOGS:
+    mean, sd = KUMMERLE_SCAN_MATCHING[name]
+    rows.append([LOGS[name], "Kümmerle et al. 2009: scan matching", f"{mean:.3f} ± {sd:.3f}"])
+    rows[-1] += ["—", "—", "—", "—", "—"]
+    labels = {key: label for key, (label, _, _) in CONFIGS.items()}
+    labels["wheel"] = "the log's wheel odometry"
+    for key, label in labels.items():
+        rec = results["relations"][name][key]
+        rows.append(
+            [
+                LOGS[name],
+                label,
+                mean_sd(rec["all"], "translation", "m", 3),
+                mean_sd(rec["all"], "rotation", "deg", 2),
+                mean_sd(rec["short"], "translation", "m", 4),
+                mean_sd(rec["short"], "rotation", "deg", 3),
+                f"{rec['all']['relations']} ({rec['all']['missing']} missing)",
+                f"{rec['scans_per_s']:.0f}" if "scans_per_s" in rec else "—",
+            ]
+        )
+error_table = pd.DataFrame(
+    rows,
+    columns=[
+        "log",
+        "estimate",
+        "all: translation (m)",
+        "all: rotation (deg)",
+        f"≤ {SHORT_SPAN:g} s: translation (m)",
+        f"≤ {SHORT_SPAN:g} s: rotation (deg)",
+        "relations",
+        "scans/s",
+    ],
+).set_index(["log", "estimate"])
+if QUICK:
+    print(f"quick mode: the first {QUICK_SCANS} scans of each log and the relations among them")
+error_table
+
+# %% [markdown]
+# Read the two halves of the table separately. On relations spanning up to 10 s, which measure
+# how well each step is matched, compare the laser rows with the wheel odometry's; on all
+# relations, which add those joining times minutes apart, compare them with Kümmerle's row. The
+# section after next shows why the two halves tell such different stories for pure odometry.
+#
+# ### Where the short-span error comes from
+#
+# Two things are counted along each run: matches the odometry declined (the scan then gets the
+# predicted pose) and usable matches that a matcher flagged degenerate (one direction of the
+# translation not pinned down by the walls, as along a corridor). A third number says whether
+# the motions come out too long or too short: the step-length ratio, the least-squares slope of
+# the estimated distance between the two scans of each relation up to 10 s against the
+# reference distance. A ratio below 1 is what a matcher does along a corridor: where the walls
+# say nothing about the motion along it, its prior fills in — the constant-velocity prediction
+# for the package's odometry, no motion at all for the thesis-exact matcher — the hallway
+# failure mode of the thesis's Fig 4.23–4.26.
+
+
+# %%
+def step_length_ratio(times, poses, relations):
+    """Least-squares slope of estimated against reference step length, relations up to
+    ``SHORT_SPAN`` seconds whose two stamps are in ``times`` (1: no bias, < 1: too short)."""
+    short = relations.span <= SHORT_SPAN
+    keys, first = np.unique(stamp_keys(times), return_index=True)
+    a = first[np.searchsorted(keys, stamp_keys(relations.t1[short]))]
+    b = first[np.searchsorted(keys, stamp_keys(relations.t2[short]))]
+    estimated = np.hypot(*relative(poses[a], poses[b])[:, :2].T)
+    reference = np.hypot(*relations.motion[short, :2].T)
+    return float(estimated @ reference / (reference @ reference))
+
+
+diagnosis = {}
+for name, log in logs.items():
+    n = n_used[name]
+    for key, run in runs[name].items():
+        result = run["result"]
+        ratio = step_length_ratio(result.times, result.poses, relations[name])
+        results["relations"][name][key]["step_length_ratio"] = ratio
+        diagnosis[(LOGS[name], CONFIGS[key][0])] = [
+            result.n_unusable,
+            result.n_degenerate,
+            f"{ratio:.3f}",
+        ]
+    ratio = step_length_ratio(log.times[:n], log.robot_poses[:n], relations[name])
+    results["relations"][name]["wheel"]["step_length_ratio"] = ratio
+    diagnosis[(LOGS[name], "the log's wheel odometry")] = ["—", "—", f"{ratio:.3f}"]
+pd.DataFrame(
+    diagnosis,
+    index=["declined matches", "degenerate matches", f"step-length ratio (≤ {SHORT_SPAN:g} s)"],
+).T
+
+# %% [markdown]
+# ## What the full relation metric measures
+#
+# A relation between two scans minutes apart scores everything the estimate did in between.
+# Pure odometry, laser or wheel, has nothing that pulls it back when the robot returns to a
+# place it has seen: its error over a relation grows with the path travelled between the two
+# stamps. The relations' spans are far from uniform:
+
+# %%
+fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
+ax = axes[0]
+results["spans"] = {}
+for name, rel in relations_all.items():
+    span = np.sort(rel.span)
+    ax.step(span, np.arange(1, span.size + 1) / span.size, where="post", label=LOGS[name])
+    results["spans"][name] = {
+        "relations": len(rel),
+        "share_le_10s": float(np.mean(rel.span <= SHORT_SPAN)),
+        "share_over_300s": float(np.mean(rel.span > 300)),
+        "median_span_s": float(np.median(rel.span)),
+    }
+ax.axvline(SHORT_SPAN, color="0.4", linestyle="--", label=f"{SHORT_SPAN:g} s")
+ax.set_xscale("log")
+ax.set_xlabel("relation span |t2 − t1| (s)")
+ax.set_ylabel("share of the relations up to this span")
+ax.set_title("The spans of the reference relations (whole files)")
+ax.legend(loc="lower right")
+ax = axes[1]
+for name, colour in zip(LOGS, ("tab:blue", "tab:orange"), strict=True):
+    for key, marker, alpha in ((DEFAULT, ".", 0.6), ("wheel", "x", 0.3)):
+        e = errors[name][key]
+        what = "laser (default)" if key == DEFAULT else "wheel odometry"
+        ax.scatter(
+            np.maximum(e.span, 1e-3),
+            np.maximum(e.translation, 1e-4),
+            s=8,
+            marker=marker,
+            color=colour,
+            alpha=alpha,
+            label=f"{LOGS[name]}, {what}",
+        )
+ax.axvline(SHORT_SPAN, color="0.4", linestyle="--")
+ax.set_xscale("log")
+ax.set_yscale("log")
+ax.set_xlabel("relation span |t2 − t1| (s)")
+ax.set_ylabel("translational error (m)")
+ax.set_title("Error of each relation against its span")
+ax.legend(loc="upper left", fontsize=7)
+fig.tight_layout()
+plt.show()
+BINS = (0, 1, 2, 5, 10, 30, 300, math.inf)
+span_rows = {}
+results["error_by_span"] = {}
+for name in LOGS:
+    for key in (DEFAULT, "wheel"):
+        e = errors[name][key]
+        which = np.digitize(e.span, BINS[1:-1], right=True)
+        means = [
+            float(e.translation[which == b].mean()) if np.any(which == b) else math.nan
+            for b in range(len(BINS) - 1)
+        ]
+        counts = [int(np.sum(which == b)) for b in range(len(BINS) - 1)]
+        results["error_by_span"].setdefault(name, {})[key] = {"mean_m": means, "count": counts}
+        span_rows[(LOGS[name], "laser (default)" if key == DEFAULT else "wheel odometry")] = [
+            f"{m:.3f} ({c})" if c else "—" for m, c in zip(means, counts, strict=True)
+        ]
+results["error_by_span_bins_s"] = list(BINS)
+span_table = pd.DataFrame(
+    span_rows,
+    index=[f"{a:g}–{b:g} s" for a, b in itertools.pairwise(BINS)],
+).T
+for name in LOGS:
+    e = errors[name][DEFAULT]
+    long = e.span > SHORT_SPAN
+    share = float(e.translation[long].sum() / e.translation.sum()) if long.any() else 0.0
+    results["error_by_span"][name]["long_share_of_error"] = share
+    print(
+        f"{LOGS[name]}: {100 * results['spans'][name]['share_le_10s']:.0f} % of the file's "
+        f"relations span ≤ {SHORT_SPAN:g} s and "
+        f"{100 * results['spans'][name]['share_over_300s']:.0f} % more than 5 minutes; here "
+        f"the {int(long.sum())} relations over {SHORT_SPAN:g} s carry {100 * share:.0f} % of "
+        "the default matcher's summed translational error"
+    )
+print("mean translational error (m) by relation span, (number of relations):")
+span_table
+
+# %% [markdown]
+# Look at the left panel first: the relations of each file fall into two groups, a steep rise
+# below a few seconds (consecutive stretches of the run) and a second one at hundreds to
+# thousands of seconds (the robot back at a place it saw long before: loop closures); little
+# lies between. In the right panel each point is one relation scored in this run; compare the
+# height of the clouds left and right of the dashed line (errors under 0.1 mm are drawn at
+# 0.1 mm, spans under 1 ms at 1 ms), and read the mean per span class in
+# the table. Where the long relations are scored (the full run), they dominate the mean: the
+# full relation metric of a pure odometry is mostly its drift over the longest loops, the
+# printed shares say how much. A method that reaches Kümmerle's "scan matching" row on all
+# relations must keep its drift over those loops to decimetres; the data README does not say how
+# that matcher was run (the paper's point was to compare SLAM systems, which close loops), and for
+# an odometry without loop closure the comparison with that row is the hard one by construction.
+# The relations up to 10 s are the fair test of the matching itself.
+#
+# ## The maps
+#
+# Every scan of the default matcher's run is put into the world at its estimated pose (the laser
+# pose is the vehicle pose composed with the scanner's mounting, zero in both logs), and
+# `MAP_POINTS` of the returns are drawn, chosen at random with the chapter's seeded generator.
+
+
+# %%
+def world_points(scans, poses):
+    """All valid returns of ``scans`` in the world frame, shape (M, 2); ``poses`` (N, 3)."""
+    ranges = np.stack([s.ranges for s in scans])
+    valid = np.stack([s.valid for s in scans])
+    angles = np.stack([s.angles for s in scans])
+    laser = compose(poses, np.stack([s.sensor_pose for s in scans]))
+    heading = laser[:, 2:3] + angles
+    x = laser[:, 0:1] + ranges * np.cos(heading)
+    y = laser[:, 1:2] + ranges * np.sin(heading)
+    return np.column_stack([x[valid], y[valid]])
+
+
+fig, axes = plt.subplots(1, 2, figsize=(13, 6.5))
+results["maps"] = {}
+for ax, name in zip(axes, LOGS, strict=True):
+    result = runs[name][DEFAULT]["result"]
+    points = world_points([logs[name].scans[i] for i in result.indices], result.poses)
+    shown = points[rng.choice(len(points), size=min(MAP_POINTS, len(points)), replace=False)]
+    ax.scatter(*shown.T, s=0.05, color="k", alpha=0.5, rasterized=True)
+    ax.plot(*result.poses[:, :2].T, color="tab:red", linewidth=0.6, label="estimated path")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m), first pose's frame")
+    ax.set_ylabel("y (m)")
+    ax.set_title(f"{LOGS[name]}: map from the default matcher's poses")
+    ax.legend(loc="upper right", fontsize=8)
+    results["maps"][name] = {
+        "points": len(points),
+        "shown": len(shown),
+        "extent_m": np.percentile(points, 99, axis=0) - np.percentile(points, 1, axis=0),
+    }
+fig.tight_layout()
+plt.show()
+
+# %% [markdown]
+# Look at the walls: where they are drawn once, sharp, the odometry held; where they are drawn
+# twice, slightly turned or shifted, the robot came back after drift had set in — the long
+# relations of the previous section, seen in the map. Laser odometry gives locally sharp maps;
+# only loop closure (SLAM) would make them globally consistent.
+#
+# ## The trajectories
+
+# %%
+fig, axes = plt.subplots(1, 2, figsize=(13, 6.2))
+for ax, name in zip(axes, LOGS, strict=True):
+    n = n_used[name]
+    wheel = relative(logs[name].robot_poses[0], logs[name].robot_poses[:n])
+    ax.plot(*wheel[:, :2].T, color="0.5", linestyle="--", linewidth=1.0, label="wheel odometry")
+    for key, (label, _, _) in CONFIGS.items():
+        poses = runs[name][key]["result"].poses
+        ax.plot(*poses[:, :2].T, linewidth=0.9, label=label)
+    ax.plot(0, 0, "k^", label="start")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m), first pose's frame")
+    ax.set_ylabel("y (m)")
+    ax.set_title(f"{LOGS[name]}: estimated paths")
+    ax.legend(loc="upper right", fontsize=7)
+fig.tight_layout()
+plt.show()
+
+# %% [markdown]
+# All paths start at the identity. Look at where they part: a heading error bends a path for
+# good (compare the rotational columns of the error table), a run of failed or degenerate
+# matches shifts it at one place, and a step-length ratio below 1 shrinks it.
+#
+# ## Throughput
+#
+# The goal: the whole Intel log processed at 500 scans per second or more, with the default
+# matcher, on one core (wall-clock time of `run_odometry`, reading excluded). The thesis's
+# MATLAB did "not quite" reach the scanner's 10 Hz with its 0.1° and 1 cm bins.
+
+# %%
+intel_default = results["relations"]["intel"][DEFAULT]
+results["throughput"] = {
+    "matcher": DEFAULT,
+    "scans": intel_default["scans"],
+    "seconds": intel_default["seconds"],
+    "scans_per_s": intel_default["scans_per_s"],
+    "whole_log": not QUICK,
+}
+print(
+    f"{DEFAULT} matcher on {'the whole' if not QUICK else 'a prefix of the'} Intel log: "
+    f"{intel_default['scans']} scans in {intel_default['seconds']:.1f} s = "
+    f"{intel_default['scans_per_s']:.0f} scans/s "
+    f"({intel_default['scans_per_s'] / 10:.0f} times the thesis's target rate of 10 Hz)"
+)
+
+# %% [markdown]
+# ## Rates chosen by time stamps
+#
+# The thesis compared 10, 5 and 1 Hz updates by picking scans by their time tags, taking the
+# next available scan where one was missing (section 4.2.1). `run_odometry` does that with
+# `OdometryConfig(rate=...)`: a scan is used once 1/rate seconds (less a tenth of the typical
+# interval) have passed since the last one, and a step back in time never counts. Intel, whose
+# stamps come in bursts, is the stress case. The estimate is scored twice: on the relations
+# between two used scans only, and on all relations with every scan's pose interpolated between
+# the used ones (what `ladar odometry --rate` writes).
+
+# %%
+intel_scans = intel.scans[: n_used["intel"]]
+label, settings, base = CONFIGS[DEFAULT]
+rate_rows = {}
+results["rates"] = {}
+full_rate = runs["intel"][DEFAULT]["result"]
+for rate in (None, *RATES_HZ):
+    if rate is None:
+        result = full_rate
+    else:
+        config = dataclasses.replace(base, rate=rate)
+        result = run_odometry(intel_scans, make_matcher(DEFAULT, **settings), config)
+    used = relation_errors(result.times, result.poses, relations["intel"]).within(SHORT_SPAN)
+    every = relation_errors(
+        intel_scans.times, result.poses_at_all_scans(len(intel_scans)), relations["intel"]
+    ).within(SHORT_SPAN)
+    steps = np.diff(result.times)
+    rec = {
+        "rate_hz": rate,
+        "scans_used": int(result.indices.size),
+        "median_interval_s": float(np.median(steps)),
+        "share_over_1_5_periods": float(np.mean(steps > 1.5 / rate)) if rate else math.nan,
+        "unusable": result.n_unusable,
+        "used_relations": used.summary(),
+        "all_relations_interpolated": every.summary(),
+    }
+    results["rates"]["all" if rate is None else f"{rate:g}"] = rec
+    rate_rows["every scan" if rate is None else f"{rate:g} Hz"] = [
+        rec["scans_used"],
+        f"{rec['median_interval_s']:.3f}",
+        "—" if rate is None else f"{100 * rec['share_over_1_5_periods']:.1f} %",
+        rec["unusable"],
+        f"{used.summary()['translation_mean_m']:.4f} / {used.summary()['rotation_mean_deg']:.3f}"
+        f" ({len(used)})",
+        f"{every.summary()['translation_mean_m']:.4f} / "
+        f"{every.summary()['rotation_mean_deg']:.3f} ({len(every)})",
+    ]
+rate_table = pd.DataFrame(
+    rate_rows,
+    index=[
+        "scans used",
+        "median interval (s)",
+        "intervals over 1.5 periods",
+        "unusable matches",
+        f"≤ {SHORT_SPAN:g} s, used scans: m / deg (relations)",
+        f"≤ {SHORT_SPAN:g} s, every scan interpolated: m / deg (relations)",
+    ],
+).T
+print(f"Intel, {label}")
+rate_table
+
+# %% [markdown]
+# Fewer scans means longer steps to match and fewer relations whose both scans are used; the
+# interpolated poses pay for the robot's turns between used scans. The thesis found 10 Hz best on
+# its cart run (and 1 or 5 Hz better in some simulated flights, chapter 4's Fig 4.3): compare
+# the rows on the relations between used scans.
+#
+# ## Against the thesis: "about 40 cm after 1 minute"
+#
+# The thesis's one number on real data is the position error of its best setting after a minute
+# of cart run against the total station. The closest quantity the relations give is the
+# translational error of relations spanning half a minute to five minutes.
+
+# %%
+mid = {}
+for name in LOGS:
+    b = BINS.index(30)
+    rec = results["error_by_span"][name][DEFAULT]
+    mid[name] = (rec["mean_m"][b], rec["count"][b])
+results["one_minute_analogue"] = {
+    name: {"mean_m": m, "relations": c, "span_s": [30, 300]} for name, (m, c) in mid.items()
+}
+intel_short = results["relations"]["intel"][DEFAULT]["short"]
+aces_short = results["relations"]["aces"][DEFAULT]["short"]
+thesis_rec = {
+    name: results["relations"][name]["thesis"]["short"] for name in LOGS if "thesis" in CONFIGS
+}
+differences = pd.DataFrame(
+    [
+        [
+            "position error after ~1 minute",
+            "about 40 cm (one cart run, 10 Hz, filter 15)",
+            "; ".join(
+                f"{LOGS[n]} {100 * m:.0f} cm over {c} relations of 30 s–5 min"
+                if c
+                else f"{LOGS[n]}: no relation of 30 s–5 min among the scans used"
+                for n, (m, c) in mid.items()
+            ),
+            "our number is a mean over many relations of a few minutes through corridors and "
+            "rooms, the thesis's a single end point of a run around one room",
+        ],
+        [
+            "reference",
+            "Trimble S6: positions every second, 4 mm + 2 ppm, no heading",
+            f"Kümmerle's relations: {len(relations_all['intel'])} (Intel) and "
+            f"{len(relations_all['aces'])} (ACES) relative motions between scan stamps",
+            "relations score motions between two scans, so no alignment of start pose or clock "
+            "is needed, and they score the heading too",
+        ],
+        [
+            "scanner",
+            "LD-OEM 1000: 360°, 0.5°, 10 Hz",
+            "SICK LMS: 180°, 1°, "
+            f"{results['timestamps']['intel']['effective_rate_hz']:.1f} Hz (Intel) and "
+            f"{results['timestamps']['aces']['effective_rate_hz']:.1f} Hz (ACES) effective",
+            "half the field of view and half the angular resolution leave fewer walls and "
+            "fewer points per wall to correlate, and the lower rate means longer steps",
+        ],
+        [
+            "environment and duration",
+            "the ANT Center, one room with temporary walls; about a minute",
+            "an office floor with corridors (Intel, "
+            f"{results['logs']['intel']['duration_s'] / 60:.0f} min) and a large building "
+            f"(ACES, {results['logs']['aces']['duration_s'] / 60:.0f} min)",
+            "long corridors give the along-corridor axis little to match, the thesis's "
+            "hallway failure mode (Fig 4.23–4.26), which its room run did not meet",
+        ],
+        [
+            "local accuracy (≤ 10 s)",
+            "not measured",
+            f"default matcher {100 * intel_short['translation_mean_m']:.1f} cm / "
+            f"{intel_short['rotation_mean_deg']:.2f}° (Intel), "
+            f"{100 * aces_short['translation_mean_m']:.1f} cm / "
+            f"{aces_short['rotation_mean_deg']:.2f}° (ACES)",
+            "the total station's one-second, one-second-precision fixes could not resolve "
+            "errors over a few seconds, which the relations do",
+        ],
+        [
+            "the thesis's matcher on these logs",
+            "filter 15 best",
+            "; ".join(
+                f"{LOGS[n]} {100 * r['translation_mean_m']:.1f} cm / "
+                f"{r['rotation_mean_deg']:.2f}° over ≤ 10 s"
+                for n, r in thesis_rec.items()
+            ),
+            "its 0.1° and 1 cm bins, no prior and no keyframes make it coarser than the "
+            "improved matcher step by step, and 180° scans give its angle histogram fewer walls",
+        ],
+    ],
+    columns=["quantity", "thesis", "ours", "difference"],
+)
+differences
+
+# %% [markdown]
+# ## The goals
+
+# %%
+wheel = {name: results["relations"][name]["wheel"]["short"] for name in LOGS}
+
+
+def best_of(name, meets, order):
+    """The matchers of one log that meet a goal, and the one ranked first by ``order``."""
+    recs = {key: results["relations"][name][key] for key in CONFIGS}
+    best = min(recs, key=lambda key: order(recs[key]))
+    return [key for key, rec in recs.items() if meets(rec)], best
+
+
+goal_rows, results["goals"] = [], {}
+for name, limit in (("intel", 0.22), ("aces", 0.17)):
+    meeting, best = best_of(
+        name,
+        lambda rec, limit=limit: rec["all"]["translation_mean_m"] <= limit,
+        lambda rec: rec["all"]["translation_mean_m"],
+    )
+    value = results["relations"][name][best]["all"]["translation_mean_m"]
+    goal = (f"{name}_all", f"{LOGS[name]}: all relations, translation ≤ {limit} m", value)
+    goal_rows.append((*goal, best, f"{value:.3f} m", meeting, not QUICK))
+for name in LOGS:
+    w = wheel[name]
+    for suffix, text, meets in (
+        (
+            "short",
+            "≤ 10 s: ≤ 0.02 m and ≤ 0.5°",
+            lambda rec: (
+                rec["short"]["translation_mean_m"] <= 0.02
+                and rec["short"]["rotation_mean_deg"] <= 0.5
+            ),
+        ),
+        (
+            "beats_wheel",
+            f"≤ 10 s: below the wheel odometry ({w['translation_mean_m']:.4f} m, "
+            f"{w['rotation_mean_deg']:.3f}°)",
+            lambda rec, w=w: (
+                rec["short"]["translation_mean_m"] < w["translation_mean_m"]
+                and rec["short"]["rotation_mean_deg"] < w["rotation_mean_deg"]
+            ),
+        ),
+    ):
+        meeting, best = best_of(name, meets, lambda rec: rec["short"]["translation_mean_m"])
+        short = results["relations"][name][best]["short"]
+        measured = f"{short['translation_mean_m']:.4f} m, {short['rotation_mean_deg']:.3f}°"
+        goal = (f"{name}_{suffix}", f"{LOGS[name]}: {text}", short["translation_mean_m"])
+        goal_rows.append((*goal, best, measured, meeting, True))
+rate = results["throughput"]["scans_per_s"]
+goal_rows.append(
+    (
+        "throughput",
+        "whole Intel log at ≥ 500 scans/s (default matcher)",
+        rate,
+        DEFAULT,
+        f"{rate:.0f} scans/s",
+        [DEFAULT] if rate >= 500 else [],
+        not QUICK,
+    )
+)
+table_rows = []
+for key, text, value, best, measured, meeting, decided in goal_rows:
+    results["goals"][key] = {
+        "met": bool(meeting) if decided else None,
+        "matchers_meeting": meeting,
+        "best": best,
+        "value": value,
+    }
+    verdict = ("yes: " + ", ".join(meeting) if meeting else "no") if decided else "not decided"
+    table_rows.append([text, f"{measured} ({best})", verdict])
+goals = pd.DataFrame(table_rows, columns=["goal", "best measured (matcher)", "met"])
+if QUICK:
+    print(
+        "quick mode: every number is from the prefixes; the goals on all relations and on the "
+        "whole log are decided by the full run only"
+    )
+goals
+
+# %%
+write_results(RESULTS_DIR, "10_real_data", results)
+
+# %% [markdown]
+# ## Recap
+#
+# * The logs' time stamps tell two stories: ACES drops scans the way the thesis's scanner did
+#   (gaps of several periods, an effective rate below the nominal one); Intel's stamps
+#   are receive times in bursts, some stepping back by up to a second, while the file order is the
+#   true one. The package keeps file order and flags the reversals instead of refusing the log.
+# * Pure laser odometry is scored with Kümmerle's relation metric. On relations spanning up to
+#   10 s it measures how well each step is matched, and the laser matchers are compared with the
+#   log's own wheel odometry there; on all relations it is dominated by the long loop-closing
+#   relations, whose error for any odometry is its accumulated drift.
+# * The maps drawn from the estimated poses are sharp locally and doubled where the robot came
+#   back after drift had set in; the trajectories of the matchers and the wheel odometry part
+#   where one of them drifts or fails.
+# * Rates chosen by time stamps work on bursty, reversing stamps; fewer scans mean longer steps.
+# * The thesis's "about 40 cm after 1 minute" has no exact counterpart here; the relations of
+#   half a minute to five minutes are the nearest, measured on different scanners, buildings and
+#   references, and the goals table above says which of the issue's goals the current code meets.
