@@ -12,6 +12,8 @@ MODE := $(if $(filter 1 true True,$(QUICK)),quick,full)
 OUT := build/$(MODE)
 CHAPTERS := $(sort $(wildcard book/[0-9][0-9]_*.py))
 EXECUTED := $(patsubst book/%.py,$(OUT)/notebooks/%.ipynb,$(CHAPTERS))
+# The front page collects every chapter's results, so it runs after them.
+FRONT := $(OUT)/notebooks/index.ipynb
 PKG_SOURCES := $(shell find ladar_core -name '*.py' 2>/dev/null)
 
 .PHONY: help setup test book chapters lab bench lint clean distclean
@@ -47,10 +49,12 @@ $(OUT)/notebooks/%.ipynb: book/%.py $(PKG_SOURCES) $(STAMP)
 		$(BIN)/papermill - $@ --cwd book --kernel python3 --progress-bar \
 		-p QUICK $(if $(filter quick,$(MODE)),True,False) -p RESULTS_DIR $(abspath $(OUT)/results)
 
-book: $(EXECUTED)
+$(FRONT): $(EXECUTED) data/thesis_targets.md
+
+book: $(EXECUTED) $(FRONT)
 	@rm -rf $(OUT)/book-src && mkdir -p $(OUT)/book-src
-	cp book/_config.yml book/_toc.yml book/*.md $(OUT)/book-src/
-	cp $(EXECUTED) $(OUT)/book-src/
+	cp book/_config.yml book/_toc.yml $(OUT)/book-src/
+	cp $(EXECUTED) $(FRONT) $(OUT)/book-src/
 	$(BIN)/jupyter-book build $(OUT)/book-src --path-output $(OUT)/jb --warningiserror --keep-going
 	@rm -rf build/html && cp -r $(OUT)/jb/_build/html build/html
 	@echo "book: $(abspath build/html/index.html)"

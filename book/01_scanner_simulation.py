@@ -48,7 +48,7 @@ from ladar_core.io import read_carmen
 from ladar_core.noise import beam_statistics, stationary_stretches
 from ladar_core.plotting import plot_range_statistics, plot_scan, plot_scene, use_book_style
 from ladar_core.raycast import cast_rays
-from ladar_core.results import write_results
+from ladar_core.results import reproduction_row, write_results
 from ladar_core.scan import ScanSequence
 from ladar_core.scene import builtin_scene
 from ladar_core.sensors import get_sensor
@@ -308,6 +308,59 @@ comparison = pd.DataFrame(
 comparison
 
 # %%
+sim = results["fig3_5_simulated"]
+results["reproduction"] = [
+    reproduction_row(
+        "Fig 3.1",
+        "two walls of a 100 m room and a circle of radius 10 m",
+        "(0,0)–(0,100), (0,100)–(100,100), circle at (50, 50)",
+        f"{len(room.segments)} walls, {len(room.circles)} circle, drawn",
+        "reproduced",
+    ),
+    reproduction_row(
+        "Fig 3.2",
+        "one beam from (10, 10), heading −45°, scanner angle 10°, 50 m",
+        "ψm = ψv + ψs = −35°",
+        f"ψm = {results['fig3_2']['psi_m_deg']:.0f}°, "
+        + ("no return within 50 m" if math.isinf(hit) else f"return at {hit:.2f} m"),
+        "reproduced",
+    ),
+    reproduction_row(
+        "Fig 3.3",
+        "a full scan from (10, 10), 2 cm noise",
+        "drawn, every 5th beam",
+        f"{results['fig3_3']['valid_beams']} of {results['fig3_3']['beams']} beams return, drawn",
+        "reproduced",
+    ),
+    reproduction_row(
+        "Fig 3.4",
+        "the ANT Center layout",
+        "horseshoe room around an office, hallways 100 m both ways, walls to the nearest metre",
+        f"{len(ant.segments)} walls: 21 m × 15 m room, 7 m × 8 m office, 3 m hallway",
+        "stand-in",
+        "the thesis prints no dimensions: our layout is read off its figures, with a reason "
+        "for each number",
+    ),
+    reproduction_row(
+        "Fig 3.5",
+        "simulated per-beam σ of 100 stationary scans at σ = 38 mm",
+        "3.77 cm",
+        f"{sim['mean_sigma_cm_population']:.2f} cm (population σ), "
+        f"{sim['mean_sigma_cm']:.2f} cm (sample σ)",
+        "reproduced",
+        "the thesis's value is the population form of the statistic",
+    ),
+    reproduction_row(
+        "Fig 3.5",
+        "measured per-beam σ of a stationary scanner",
+        "0.91 cm (LD-OEM 1000)",
+        f"median {real['intel']['median_sigma_cm']:.2f} cm (Intel), "
+        f"{real['aces']['median_sigma_cm']:.2f} cm (ACES)",
+        "stand-in",
+        "other scanners (SICK LMS) in public logs; their ranges are stored in 1 and 5 cm steps "
+        "and people walk through the Intel lab",
+    ),
+]
 write_results(RESULTS_DIR, "01_scanner_simulation", results)
 
 # %% [markdown]

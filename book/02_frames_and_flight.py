@@ -59,7 +59,7 @@ from ladar_core.plotting import plot_scene, use_book_style
 from ladar_core.quadrotor import PROFILE_NAMES, builtin_profile, flight_summary
 from ladar_core.raycast import cast_rays
 from ladar_core.raycast3d import beam_directions, cast_rays_3d
-from ladar_core.results import write_results
+from ladar_core.results import reproduction_row, write_results
 from ladar_core.scene import builtin_scene
 from ladar_core.scene3d import extrude
 from ladar_core.sensors import get_sensor
@@ -806,6 +806,50 @@ comparison = pd.DataFrame(
 comparison
 
 # %%
+stretch = [v["worst_stretch_cm"] for v in p.values()]
+results["reproduction"] = [
+    reproduction_row(
+        "Fig 3.6–3.7, eq 3.4–3.5",
+        "body and navigation frames, the body-to-nav DCM",
+        "x nose, y right, z down; ENU; Rz·Ry·Rx",
+        "x forward, y left, z up; ENU; the same Rz·Ry·Rx, equal to SciPy's to "
+        f"{results['dcm_example']['max_difference_from_scipy']:.0e}",
+        "reproduced",
+        "our body frame is the drawn one turned 180° about x, so that zero attitude maps onto ENU",
+    ),
+    reproduction_row(
+        "eq 3.6",
+        "2D DCM from the body translation to the navigation frame",
+        "rotation by the heading",
+        "frames.rotation_2d, tested against hand-worked rotations",
+        "reproduced",
+    ),
+    reproduction_row(
+        "Fig 3.10",
+        "10 cm of travel at 2° of pitch",
+        "9.99 cm in x, 0.35 cm in z",
+        f"{results['fig3_10']['horizontal_cm']:.2f} cm, {results['fig3_10']['vertical_cm']:.2f} cm",
+        "reproduced",
+    ),
+    reproduction_row(
+        "Fig 3.11, eq 3.7",
+        "worst distance stretch under tilt in the room",
+        "about 10 cm at ≤ 5–10°",
+        f"{min(stretch):.1f}–{max(stretch):.1f} cm along Profiles 1–4",
+        "reproduced",
+        "measured beam by beam along our profiles rather than estimated",
+    ),
+    reproduction_row(
+        "Fig 4.1–4.2",
+        "Profiles 1–4: 44 s flights, attitude",
+        "44 s; attitude < 5°, aggressive up to 10°",
+        f"{p['profile1']['duration_s']:.0f} s, max tilt {p['profile1']['max_tilt_deg']:.1f}°, "
+        f"95 % of the time < {p['profile1']['p95_tilt_deg']:.1f}°",
+        "stand-in",
+        "the thesis's command inputs are not published: our command files are made to its "
+        "description and flown by our non-linear quadrotor model",
+    ),
+]
 write_results(RESULTS_DIR, "02_frames_and_flight", results)
 
 # %% [markdown]
