@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import bz2
+import json
 import subprocess
 import sys
 
@@ -10,7 +12,7 @@ import pytest
 
 from ladar_core.cli import main
 from ladar_core.frames import relative
-from ladar_core.io import read_carmen, read_tum, write_scene, write_trajectory_csv
+from ladar_core.io import read_carmen, read_tum, write_scene, write_trajectory_csv, write_tum
 from ladar_core.scene import builtin_scene
 from ladar_core.scene3d import builtin_scene_3d
 from ladar_core.trajectory import trajectory_from_waypoints
@@ -291,3 +293,102 @@ def test_odometry_with_every_method_and_a_rate(tmp_path, method):
     # Ten seconds in. Measured: ICP point-to-plane a few cm; point-to-point ICP and the thesis's
     # matcher without its filter 0.8 m (their known weaknesses, see chapter 3).
     assert drift < (0.1 if method == "icp" else 2.0)
+
+
+def _lms_log(tmp_path):
+    """A simulated FLASER log of 750 scans (an LMS-200 hovering in the ant room)."""
+    log = tmp_path / "lms.clf"
+    status = _simulate(
+        "--scene",
+        "ant",
+        "--trajectory",
+        "ant-hover",
+        "--sensor",
+        "lms-200",
+        "--noise",
+        "0.01",
+        "-o",
+        log,
+    )
+    assert status == 0
+    return log
+
+
+def test_odometry_on_a_truncated_bz2_keeps_what_was_read_and_says_so(tmp_path):
+    data = bz2.compress(_lms_log(tmp_path).read_bytes(), compresslevel=1)  # 100 kB blocks
+    cut = tmp_path / "cut.clf.bz2"
+    cut.write_bytes(data[: len(data) // 2])
+    decoded = []
+    with bz2.open(cut, "rt") as handle:
+        try:
+            decoded.extend(handle)
+        except EOFError:
+            pass
+    complete = sum(line.startswith("FLASER") and line.endswith("\n") for line in decoded)
+    out = tmp_path / "cut.tum"
+    result = _ladar("odometry", cut, "-o", out, "--method", "thesis")
+    assert result.returncode == 0, result.stderr
+    assert "skipped 1 bad line(s)" in result.stderr
+    assert "compressed data ends or is corrupt" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert 100 < len(read_tum(out)) == complete < 750  # shortened, and said so
+
+
+def test_odometry_on_a_bz2_truncated_before_any_scan_exits_2(tmp_path):
+    data = bz2.compress(_lms_log(tmp_path).read_bytes(), compresslevel=1)
+    cut = tmp_path / "cut.clf.bz2"
+    cut.write_bytes(data[:1000])  # not even the first block
+    result = _ladar("odometry", cut, "-o", tmp_path / "cut.tum")
+    assert result.returncode == 2
+    assert f"{cut}: no laser scans" in result.stderr
+    assert "compressed data ends or is corrupt" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert not (tmp_path / "cut.tum").exists()
+
+
+def test_odometry_keeps_backward_time_stamps_in_file_order_and_says_so(tmp_path):
+    log = _lms_log(tmp_path)
+    lines = log.read_text().splitlines()
+    k = next(i for i, line in enumerate(lines) if line.startswith("FLASER")) + 10
+    a, b = lines[k].split(), lines[k + 1].split()
+    a[-3], b[-3] = b[-3], a[-3]  # swap the ipc_timestamps of two consecutive scans
+    lines[k], lines[k + 1] = " ".join(a), " ".join(b)
+    log.write_text("\n".join(lines) + "\n")
+    out = tmp_path / "est.tum"
+    result = _ladar("odometry", log, "-o", out, "--method", "thesis")
+    assert result.returncode == 0, result.stderr
+    assert "1 scan(s) stamped earlier than the scan before them" in result.stderr
+    estimate = read_tum(out)
+    np.testing.assert_allclose(estimate.times, read_carmen(log).times, atol=1e-6)
+    assert np.count_nonzero(np.diff(estimate.times) < 0) == 1
+    # Errors along a run need increasing stamps: refused with a message, not a traceback.
+    refused = _ladar("evaluate", out, "--truth", out)
+    assert refused.returncode == 2
+    assert "time stamps must increase" in refused.stderr
+    assert "Traceback" not in refused.stderr
+
+
+def test_evaluate_relations_with_bad_rows_strict_and_lenient(tmp_path):
+    times = np.arange(10.0, 15.0)
+    estimate = tmp_path / "est.tum"
+    write_tum(estimate, times, np.column_stack([times - 10, 0 * times, 0 * times]))
+    relations = tmp_path / "bad.relations"
+    relations.write_text(
+        "10 11 1 0 0 0 0 0\n"
+        "10 12 2 0\n"
+        "10 13 3 0 0 0 0 zero\n"
+        "11 14 3 0 0 0 0 inf\n"
+        "12 14 2.5 0 0 0 0 0\n"
+    )
+    strict = _ladar("evaluate", estimate, "--relations", relations)
+    assert strict.returncode == 2
+    assert f"{relations}:2: expected 8 fields, got 4" in strict.stderr
+    assert "Traceback" not in strict.stderr and strict.stdout == ""
+    lenient = _ladar("evaluate", estimate, "--relations", relations, "--lenient", "--json")
+    assert lenient.returncode == 0, lenient.stderr
+    assert "skipped 3 bad row(s)" in lenient.stderr
+    assert "line 3: non-numeric field" in lenient.stderr
+    assert "line 4: non-finite field" in lenient.stderr
+    report = json.loads(lenient.stdout)
+    assert report["all"]["relations"] == 2 and report["all"]["missing"] == 0
+    assert report["all"]["translation_mean_m"] == pytest.approx(0.25, abs=1e-6)

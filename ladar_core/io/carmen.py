@@ -312,7 +312,13 @@ def read_carmen(
                 raise
             skipped.append(SkippedLine(exc.line, exc.reason))
     if not records:
-        raise FileFormatError(path, None, "no laser scans (FLASER or ROBOTLASER1 lines) found")
+        reason = "no laser scans (FLASER or ROBOTLASER1 lines) found"
+        if skipped:
+            reason += (
+                f"; {len(skipped)} bad line(s) skipped, the first at line {skipped[0].line}: "
+                f"{skipped[0].reason}"
+            )
+        raise FileFormatError(path, None, reason)
     flaser_max = _saturation_range(records) if max_range is None else float(max_range)
     return _build_log(path, records, odometry, skipped, fov, flaser_max, scan_period)
 
