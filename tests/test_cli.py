@@ -33,6 +33,25 @@ def _ladar(*args, cwd=None):
     )
 
 
+def _lms_log(tmp_path):
+    """A simulated FLASER log of 750 scans (an LMS-200 hovering in the ant room)."""
+    log = tmp_path / "lms.clf"
+    status = _simulate(
+        "--scene",
+        "ant",
+        "--trajectory",
+        "ant-hover",
+        "--sensor",
+        "lms-200",
+        "--noise",
+        "0.01",
+        "-o",
+        log,
+    )
+    assert status == 0
+    return log
+
+
 def test_simulate_writes_robotlaser1_and_truth(tmp_path):
     out, truth = tmp_path / "sim.clf", tmp_path / "sim.tum"
     status = _simulate(
@@ -216,22 +235,7 @@ def test_odometry_writes_one_pose_per_scan_starting_at_identity(tmp_path):
 
 
 def test_odometry_skips_bad_lines_and_says_so(tmp_path):
-    log = tmp_path / "sim.clf"
-    assert (
-        _simulate(
-            "--scene",
-            "ant",
-            "--trajectory",
-            "ant-hover",
-            "--sensor",
-            "lms-200",
-            "--noise",
-            "0.01",
-            "-o",
-            log,
-        )
-        == 0
-    )
+    log = _lms_log(tmp_path)
     lines = log.read_text().splitlines()
     lines[5] = lines[5][: len(lines[5]) // 2]
     lines.insert(9, "FLASER 3 1 2 three 0 0 0 0 0 0 1.0 host 0")
@@ -293,25 +297,6 @@ def test_odometry_with_every_method_and_a_rate(tmp_path, method):
     # Ten seconds in. Measured: ICP point-to-plane a few cm; point-to-point ICP and the thesis's
     # matcher without its filter 0.8 m (their known weaknesses, see chapter 3).
     assert drift < (0.1 if method == "icp" else 2.0)
-
-
-def _lms_log(tmp_path):
-    """A simulated FLASER log of 750 scans (an LMS-200 hovering in the ant room)."""
-    log = tmp_path / "lms.clf"
-    status = _simulate(
-        "--scene",
-        "ant",
-        "--trajectory",
-        "ant-hover",
-        "--sensor",
-        "lms-200",
-        "--noise",
-        "0.01",
-        "-o",
-        log,
-    )
-    assert status == 0
-    return log
 
 
 def test_odometry_on_a_truncated_bz2_keeps_what_was_read_and_says_so(tmp_path):
