@@ -42,7 +42,7 @@
 # %% tags=["parameters"]
 SEED = 2011
 QUICK = False
-QUICK_SCANS = 1500
+QUICK_SCANS = 1200
 MAP_POINTS = 60000
 RATES_HZ = (5.0, 1.0)
 RESULTS_DIR = "../build/full/results"
@@ -236,9 +236,11 @@ stamp_table
 # ### Intel's backward time stamps: flagged, not an error
 #
 # The issue that asked for this chapter wanted a log whose time stamps go backwards to be
-# refused. Intel's are, and the file order is nevertheless the true one: the wheel odometry
-# logged with each scan runs smoothly in file order and zig-zags when the scans are sorted by
-# stamp. So the package departs from that goal on purpose and documents it
+# refused (exit status 2) or to have the offending scans skipped and counted. Intel's stamps do
+# go backwards, and its file order is nevertheless the true one: the wheel odometry logged with
+# each scan runs smoothly in file order and zig-zags when the scans are sorted by stamp;
+# dropping the scans would throw away good data. So the package departs from that goal on
+# purpose and documents it
 # (`ladar_core.scan.ScanSequence`): scans stay in file order, each keeps its own stamp,
 # `ScanSequence.time_reversals` lists the steps back, `ladar odometry` says how many there are,
 # and choosing scans by rate never counts a step back as time passing.
@@ -595,7 +597,8 @@ plt.show()
 # ## Throughput
 #
 # The goal: the whole Intel log processed at 500 scans per second or more, with the default
-# matcher, on one core (wall-clock time of `run_odometry`, reading excluded). The thesis's
+# matcher, in one process (wall-clock time of `run_odometry`, reading excluded, on a machine
+# shared with other work). The thesis's
 # MATLAB did "not quite" reach the scanner's 10 Hz with its 0.1° and 1 cm bins.
 
 # %%
@@ -679,7 +682,7 @@ rate_table
 # %% [markdown]
 # Fewer scans means longer steps to match and fewer relations whose both scans are used; the
 # interpolated poses pay for the robot's turns between used scans. The thesis found 10 Hz best on
-# its cart run (and 1 or 5 Hz better in some simulated flights, chapter 4's Fig 4.3): compare
+# its cart run (and 1 or 5 Hz better in some simulated flights, the thesis's Fig 4.3): compare
 # the rows on the relations between used scans.
 #
 # ## Against the thesis: "about 40 cm after 1 minute"

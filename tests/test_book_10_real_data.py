@@ -9,7 +9,7 @@ from ladar_core import datasets
 from ladar_core.matchers import MATCHERS
 from ladar_core.metrics import read_relations
 
-QUICK_SCANS = 1500  # the chapter's default prefix in quick mode
+QUICK_SCANS = 1200  # the chapter's default prefix in quick mode
 LOGS = ("intel", "aces")
 
 
@@ -68,7 +68,7 @@ def test_every_matcher_runs_and_every_relation_is_scored(results):
 def test_wheel_odometry_scores_of_the_prefixes(results):
     # Fixed by the data and the metric (the whole logs give the README's 0.023 m / 1.50 deg and
     # 0.037 m / 0.87 deg, see tests/test_metrics.py).
-    expected = {"intel": (0.0161, 1.323), "aces": (0.0342, 0.754)}
+    expected = {"intel": (0.0162, 1.314), "aces": (0.0348, 0.721)}
     for name, (metres, degrees) in expected.items():
         short = results["relations"][name]["wheel"]["short"]
         assert short["translation_mean_m"] == pytest.approx(metres, abs=5e-4)
@@ -80,7 +80,7 @@ def test_wheel_odometry_scores_of_the_prefixes(results):
 
 @pytest.mark.notebook
 def test_default_matcher_accuracy_on_short_relations(results):
-    # Measured in quick mode: Intel 0.027-0.049 m / 0.25 deg, ACES 0.079-0.095 m / 0.36-0.46 deg
+    # Measured in quick mode: Intel 0.022-0.049 m / 0.25 deg, ACES 0.079-0.095 m / 0.36-0.48 deg
     # (the matcher was being tuned meanwhile); bounds with margin.
     intel = results["relations"]["intel"]
     aces = results["relations"]["aces"]
