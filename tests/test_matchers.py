@@ -143,6 +143,34 @@ def test_thesis_matcher_reports_ties_as_unusable():
     assert result.reason == "the y correlation has 400 equal maxima"
 
 
+def test_thesis_matcher_half_turn_in_a_hallway_and_the_rotation_bound():
+    # A hallway looks the same turned by 180 deg: searched over the whole circle (the thesis),
+    # the angle correlation picks the half turn in about half of the noisy pairs; bounded to
+    # +-90 deg (vehicle dynamics, section 3.3) it never does.
+    hallway = builtin_scene("hallway")
+    rng = np.random.default_rng(1)
+    reference_pose = np.array([50.0, 1.25, math.radians(10.0)])
+    current_pose = compose(reference_pose, np.array([0.05, 0.0, math.radians(1.0)]))
+    full = ThesisHistogramMatcher(filter_setting=15)
+    bounded = ThesisHistogramMatcher(filter_setting=15, max_rotation_deg=90.0)
+    full_turns, bounded_turns = [], []
+    for _ in range(12):
+        a = simulate_scan(hallway, LD_OEM, reference_pose, noise_sigma=0.04, rng=rng)
+        b = simulate_scan(hallway, LD_OEM, current_pose, noise_sigma=0.04, rng=rng)
+        full_turns.append(math.degrees(full.match(a, b).pose[2]))
+        bounded_turns.append(math.degrees(bounded.match(a, b).pose[2]))
+    half_turns = np.abs(np.abs(full_turns) - 180.0) < 2.0
+    assert 3 <= half_turns.sum() <= 9
+    np.testing.assert_allclose(bounded_turns, 1.0, atol=0.15)
+    # Where the full search was right, the bound changes nothing.
+    np.testing.assert_array_equal(
+        np.array(full_turns)[~half_turns], np.array(bounded_turns)[~half_turns]
+    )
+    for bad in (0.0, -5.0, 200.0, math.nan):
+        with pytest.raises(ValueError, match="max_rotation_deg"):
+            ThesisHistogramMatcher(max_rotation_deg=bad)
+
+
 def test_180_degree_scanner_in_the_ant_room():
     scene = builtin_scene("ant")
     rng = np.random.default_rng(4)

@@ -57,6 +57,11 @@ class ThesisConfig:
         found.
     filter_setting : int
         Moving-average filter length in points, 0–20 (0: none; chapter 4 uses 10 and 15).
+    max_rotation_deg : float
+        Largest rotation between two scans that step 2 searches, degrees (180: the whole
+        circle, as the thesis). A smaller bound is the "additional knowledge such as vehicle
+        dynamic limits" that section 3.3 suggests for harsher environments; it removes the
+        half-turn ambiguity of a hallway, whose two walls look the same turned by 180 deg.
     """
 
     angle_bin_deg: float = 0.1
@@ -64,6 +69,7 @@ class ThesisConfig:
     distance_bin: float = 0.01
     window: float = 4.0
     filter_setting: int = 0
+    max_rotation_deg: float = 180.0
 
     def __post_init__(self):
         n_angle = 360.0 / self.angle_bin_deg
@@ -80,6 +86,10 @@ class ThesisConfig:
             raise ValueError(f"Expected fold_deg to divide 360, got {self.fold_deg!r}")
         if not 0 <= self.filter_setting <= 1000:
             raise ValueError(f"Expected a filter setting in [0, 1000], got {self.filter_setting!r}")
+        if not (math.isfinite(self.max_rotation_deg) and 0 < self.max_rotation_deg <= 180):
+            raise ValueError(
+                f"Expected max_rotation_deg in (0, 180] degrees, got {self.max_rotation_deg!r}"
+            )
 
     @property
     def angle_bins(self) -> int:
@@ -145,7 +155,13 @@ class ThesisHistogramMatcher(Matcher):
         p2, h2 = self.prepared(current)
         # Integer counts correlate to integers; rounding makes ties exact.
         rotation_curve = np.rint(circular_correlation(h1, h2))
-        k, ties = unique_argmax(rotation_curve)
+        searched = rotation_curve
+        if cfg.max_rotation_deg < 180.0:
+            n = cfg.angle_bins
+            offset = (np.arange(n) + n // 2) % n - n // 2  # signed rotation of each bin, bins
+            outside = np.abs(offset) * cfg.angle_bin_deg > cfg.max_rotation_deg + 1e-9
+            searched = np.where(outside, -1.0, rotation_curve)  # counts are >= 0
+        k, ties = unique_argmax(searched)
         diagnostics = {
             "angle_histograms": (h1, h2),
             "rotation_correlation": rotation_curve,
@@ -190,7 +206,7 @@ class ThesisHistogramMatcher(Matcher):
             (np.arange(rotation_curve.size) - k + cfg.angle_bins // 2) % cfg.angle_bins
             - cfg.angle_bins // 2
         )
-        second = rotation_curve[distance > lobe].max()
+        second = searched[distance > lobe].max()
         quality = (
             float(1.0 - max(second, 0.0) / rotation_curve[k]) if rotation_curve[k] > 0 else 0.0
         )
