@@ -7,17 +7,21 @@ name           matcher
 ``histogram``  :class:`HistogramMatcher`, the improved histogram correlation
 ``icp``        :class:`~ladar_core.matchers.icp.IcpMatcher`, Open3D point-to-plane
 ``icp-point``  the same with point-to-point ICP
+``lines``      :class:`~ladar_core.matchers.lines.LineMatcher`, paired Hough lines
 =============  ==================================================================
 """
 
 from .base import Matcher, MatchResult, MotionPrior
 from .histogram import HistogramConfig, HistogramMatcher
+from .lines import LineMatcher, LineMatcherConfig
 from .thesis import ThesisConfig, ThesisHistogramMatcher
 
 __all__ = [
     "MATCHERS",
     "HistogramConfig",
     "HistogramMatcher",
+    "LineMatcher",
+    "LineMatcherConfig",
     "MatchResult",
     "Matcher",
     "MotionPrior",
@@ -26,7 +30,7 @@ __all__ = [
     "make_matcher",
 ]
 
-MATCHERS = ("thesis", "histogram", "icp", "icp-point")
+MATCHERS = ("thesis", "histogram", "icp", "icp-point", "lines")
 
 
 def make_matcher(name: str, **settings) -> Matcher:
@@ -47,4 +51,6 @@ def make_matcher(name: str, **settings) -> Matcher:
 
         method = "point_to_plane" if key == "icp" else "point_to_point"
         return IcpMatcher(method=method, **settings)
+    if key == "lines":
+        return LineMatcher(**settings)
     raise KeyError(f"unknown matcher {name!r}; known matchers: {', '.join(MATCHERS)}")
