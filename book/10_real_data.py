@@ -288,10 +288,11 @@ for name, log in logs.items():
     scans = log.scans[: n_used[name]]
     for key, (_, settings, config) in CONFIGS.items():
         matcher = make_matcher(key, **settings)
-        started = time.perf_counter()
+        started, cpu_started = time.perf_counter(), time.process_time()
         result = run_odometry(scans, matcher, config)
         seconds = time.perf_counter() - started
-        runs[name][key] = {"result": result, "seconds": seconds}
+        cpu = time.process_time() - cpu_started
+        runs[name][key] = {"result": result, "seconds": seconds, "cpu_seconds": cpu}
         print(
             f"{LOGS[name]:<19} {key:<10} {len(scans)} scans in {seconds:5.1f} s "
             f"({len(scans) / seconds:5.0f} scans/s), {result.n_unusable} unusable matches"
@@ -319,6 +320,7 @@ for name, log in logs.items():
             "unusable": result.n_unusable,
             "degenerate": result.n_degenerate,
             "seconds": run["seconds"],
+            "cpu_seconds": run["cpu_seconds"],
             "scans_per_s": result.indices.size / run["seconds"],
         }
     n = n_used[name]
@@ -597,9 +599,10 @@ plt.show()
 # ## Throughput
 #
 # The goal: the whole Intel log processed at 500 scans per second or more, with the default
-# matcher, in one process (wall-clock time of `run_odometry`, reading excluded, on a machine
-# shared with other work). The thesis's
-# MATLAB did "not quite" reach the scanner's 10 Hz with its 0.1° and 1 cm bins.
+# matcher, in one process (wall-clock time of `run_odometry`, reading excluded). The machine
+# that builds the book may be busy with other work, which stretches the wall-clock time and not
+# the processor time the process itself used; both are given. The thesis's MATLAB did "not
+# quite" reach the scanner's 10 Hz with its 0.1° and 1 cm bins.
 
 # %%
 intel_default = results["relations"]["intel"][DEFAULT]
@@ -607,14 +610,18 @@ results["throughput"] = {
     "matcher": DEFAULT,
     "scans": intel_default["scans"],
     "seconds": intel_default["seconds"],
+    "cpu_seconds": intel_default["cpu_seconds"],
     "scans_per_s": intel_default["scans_per_s"],
+    "scans_per_cpu_s": intel_default["scans"] / intel_default["cpu_seconds"],
     "whole_log": not QUICK,
 }
 print(
     f"{DEFAULT} matcher on {'the whole' if not QUICK else 'a prefix of the'} Intel log: "
     f"{intel_default['scans']} scans in {intel_default['seconds']:.1f} s = "
     f"{intel_default['scans_per_s']:.0f} scans/s "
-    f"({intel_default['scans_per_s'] / 10:.0f} times the thesis's target rate of 10 Hz)"
+    f"({intel_default['scans_per_s'] / 10:.0f} times the thesis's target rate of 10 Hz); "
+    f"processor time {intel_default['cpu_seconds']:.1f} s = "
+    f"{results['throughput']['scans_per_cpu_s']:.0f} scans per processor-second"
 )
 
 # %% [markdown]
@@ -828,7 +835,7 @@ goal_rows.append(
         "whole Intel log at ≥ 500 scans/s (default matcher)",
         rate,
         DEFAULT,
-        f"{rate:.0f} scans/s",
+        f"{rate:.0f} scans/s ({results['throughput']['scans_per_cpu_s']:.0f} per processor-s)",
         [DEFAULT] if rate >= 500 else [],
         not QUICK,
     )

@@ -171,6 +171,8 @@ def test_throughput_record(results):
     assert tp["scans"] == QUICK_SCANS
     assert tp["scans_per_s"] == pytest.approx(tp["scans"] / tp["seconds"])
     assert tp["scans_per_s"] > 100  # wall-clock on a shared machine; the goal is 500
+    assert tp["scans_per_cpu_s"] == pytest.approx(tp["scans"] / tp["cpu_seconds"])
+    assert tp["cpu_seconds"] > 0
 
 
 @pytest.mark.notebook
