@@ -7,7 +7,8 @@ estimated scan with the errors in x, y and heading (the thesis's chapter 4 quant
 the first pose, from :func:`ladar_core.metrics.run_errors`). :func:`sweep` runs many trials per
 setting (the thesis: 25) on any :class:`concurrent.futures.Executor`, seeded from one root seed,
 with a progress bar and an on-disk cache; :func:`summarize` and :func:`final_errors` give the mean
-and σ over trials along the run and at its end.
+and σ over trials along the run and at its end, :func:`heading_failures` the trials whose heading
+jumped by a wrongly picked quarter or half turn.
 
 The thesis's settings
 ---------------------
@@ -114,6 +115,7 @@ __all__ = [
     "cache_key",
     "final_errors",
     "grid",
+    "heading_failures",
     "run_trial",
     "summarize",
     "sweep",
@@ -130,6 +132,7 @@ ERROR_COLUMNS = ("ex", "ey", "epos", "eheading")
 """Error columns of a trial's frame: metres, metres, metres (``hypot(ex, ey)``), radians."""
 
 _TRANSIT_S = 20.0
+_FILTERED_MATCHERS = ("thesis", "histogram")  # the matchers with the moving-average filter
 _HASH_EXCLUDED = ("label", "replicate")  # columns only: they do not change the numbers
 _PACKAGE_DIR = Path(__file__).resolve().parent
 
@@ -164,7 +167,7 @@ class Trial:
         the scanner's rate.
     filter_setting : int
         The thesis's moving-average filter length, points (0: none); handed to the ``thesis``
-        and ``histogram`` matchers (``icp`` takes none).
+        and ``histogram`` matchers (the others take none).
     matcher : str
         :data:`ladar_core.matchers.MATCHERS`.
     matcher_settings : mapping or tuple of (name, value) pairs
@@ -313,7 +316,7 @@ class Trial:
                 f"Expected a filter setting in 0-1000 points, got {self.filter_setting!r}"
             )
         object.__setattr__(self, "filter_setting", int(self.filter_setting))
-        if name.startswith("icp") and self.filter_setting:
+        if name not in _FILTERED_MATCHERS and self.filter_setting:
             raise ValueError(f"matcher {name!r} takes no filter setting")
         if not name.startswith("icp"):  # building ICP would import Open3D
             try:
@@ -335,7 +338,7 @@ class Trial:
     def make_matcher(self):
         """The matcher, with the filter setting and the other settings."""
         settings = dict(self.matcher_settings)
-        if not self.matcher.startswith("icp"):
+        if self.matcher in _FILTERED_MATCHERS:
             settings["filter_setting"] = self.filter_setting
         return make_matcher(self.matcher, **settings)
 
@@ -886,3 +889,52 @@ def final_errors(frame: pd.DataFrame, by=()) -> tuple[pd.DataFrame, pd.DataFrame
             record[f"{c}_std_per_min"] = std / minutes if minutes > 0 else math.nan
         records.append(record)
     return per_trial, pd.DataFrame.from_records(records)
+
+
+def heading_failures(frame: pd.DataFrame, by=(), *, threshold_deg: float = 90.0) -> pd.DataFrame:
+    """Trials whose heading error ever passed a threshold (a half or quarter turn picked).
+
+    The thesis-exact matcher searches every rotation; where a scene looks alike turned by
+    180 deg (a hallway) or 90 deg (a square room) it may pick the wrong turn, and the run's
+    heading error jumps by that much and stays. Such trials make the mean and σ over trials
+    meaningless; this counts them.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        From :func:`sweep`.
+    by : str or sequence of str
+        Columns that tell settings apart.
+    threshold_deg : float
+        A trial fails when ``|eheading|`` (wrapped, degrees) exceeds this at any scan.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per trial: ``by``, ``replicate``, ``seed`` (when the frame has it), ``failed``
+        (bool), ``first_time`` (s: the first scan past the threshold; NaN when none) and
+        ``max_heading_deg`` (the largest ``|eheading|``, degrees).
+
+    Raises
+    ------
+    ValueError
+        On missing columns, an empty frame or a threshold outside (0, 180).
+    """
+    by = _check_by(frame, by)
+    if not (isinstance(threshold_deg, numbers.Real) and 0 < threshold_deg < 180):
+        raise ValueError(f"Expected threshold_deg in (0, 180) degrees, got {threshold_deg!r}")
+    keys = [*by, "replicate", "seed"] if "seed" in frame.columns else [*by, "replicate"]
+    heading = np.degrees(np.abs(wrap_angle(frame["eheading"].to_numpy(dtype=float))))
+    past = heading > threshold_deg
+    work = frame[keys].assign(
+        heading=heading, past=past, past_time=np.where(past, frame["time"], np.inf)
+    )
+    grouped = work.groupby(keys, sort=True, dropna=False)
+    out = pd.DataFrame(
+        {
+            "failed": grouped["past"].any(),
+            "first_time": grouped["past_time"].min().replace(np.inf, np.nan),
+            "max_heading_deg": grouped["heading"].max(),
+        }
+    )
+    return out.reset_index()

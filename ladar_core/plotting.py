@@ -14,6 +14,7 @@ from .scene import Scene2D
 
 __all__ = [
     "BOOK_STYLE",
+    "plot_error_bands",
     "plot_range_statistics",
     "plot_scan",
     "plot_scene",
@@ -150,3 +151,75 @@ def plot_range_statistics(mean, sigma, ax=None, *, label="", color="tab:blue"):
     ax.set_xlabel("measurement index")
     ax.set_ylabel("range (m)")
     return ax
+
+
+_BAND_UNITS = {
+    "ex": (100.0, "x error (cm)"),
+    "ey": (100.0, "y error (cm)"),
+    "epos": (100.0, "position error (cm)"),
+    "eheading": (180.0 / np.pi, "heading error (deg)"),
+}
+
+
+def plot_error_bands(
+    bands, axes=None, *, errors=("ex", "ey", "eheading"), label="", color="tab:blue", alpha=0.2
+):
+    """Mean and ±σ band over Monte Carlo trials of errors along a run (the form of Fig 4.3–4.13).
+
+    Parameters
+    ----------
+    bands : pandas.DataFrame
+        One setting of :func:`ladar_core.experiments.summarize`: ``time`` (s) and, for each
+        error ``e``, ``<e>_mean`` and ``<e>_std`` (metres; heading in radians).
+    axes : sequence of matplotlib.axes.Axes, optional
+        One per error; default a new figure with one row per error, sharing the time axis.
+    errors : sequence of str
+        Among ``ex``, ``ey``, ``epos``, ``eheading``; positions are drawn in cm, heading in deg.
+    label, color, alpha
+        Legend label, colour of the mean line and of its band, opacity of the band.
+
+    Returns
+    -------
+    numpy.ndarray of matplotlib.axes.Axes, shape (len(errors),)
+
+    Raises
+    ------
+    ValueError
+        On an unknown error name, missing columns, a count of axes that does not match, or
+        several settings in ``bands`` (repeated times).
+    """
+    errors = list(errors)
+    unknown = [e for e in errors if e not in _BAND_UNITS]
+    if unknown or not errors:
+        raise ValueError(f"Expected errors among {list(_BAND_UNITS)}, got {errors!r}")
+    needed = ["time", *(f"{e}_{s}" for e in errors for s in ("mean", "std"))]
+    missing = [c for c in needed if c not in bands.columns]
+    if missing:
+        raise ValueError(f"bands lacks the columns {missing} (expected a summarize() frame)")
+    time = bands["time"].to_numpy(dtype=float)
+    if np.unique(time).size != time.size:
+        raise ValueError("bands holds several settings (repeated times): select one setting")
+    if axes is None:
+        import matplotlib.pyplot as plt
+
+        _, axes = plt.subplots(len(errors), 1, sharex=True, squeeze=False)
+    axes = np.asarray(axes, dtype=object).ravel()
+    if axes.size != len(errors):
+        raise ValueError(f"Expected {len(errors)} axes, one per error, got {axes.size}")
+    for ax, e in zip(axes, errors, strict=True):
+        scale, ylabel = _BAND_UNITS[e]
+        mean = scale * bands[f"{e}_mean"].to_numpy(dtype=float)
+        std = scale * np.nan_to_num(bands[f"{e}_std"].to_numpy(dtype=float))
+        ax.plot(time, mean, color=color, linewidth=1.2, label=f"{label} mean".strip())
+        ax.fill_between(
+            time,
+            mean - std,
+            mean + std,
+            color=color,
+            alpha=alpha,
+            linewidth=0,
+            label=f"{label} mean ± σ".strip(),
+        )
+        ax.set_ylabel(ylabel)
+    axes[-1].set_xlabel("time (s)")
+    return axes

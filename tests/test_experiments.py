@@ -16,6 +16,7 @@ from ladar_core.experiments import (
     cache_key,
     final_errors,
     grid,
+    heading_failures,
     run_trial,
     summarize,
     sweep,
@@ -112,6 +113,7 @@ def test_extended_run_is_p1_p3_p1_p3_with_transits():
         ({"matcher": "magic"}, "unknown matcher 'magic'"),
         ({"matcher_settings": {"window": -1.0}}, "bad settings for matcher"),
         ({"matcher": "icp", "filter_setting": 5}, "takes no filter"),
+        ({"matcher": "lines"}, "takes no filter"),
         ({"noise": -0.01}, "noise >= 0"),
         ({"noise": math.nan}, "finite number for noise"),
         ({"rate": 20.0}, r"update rate in \(0, 10\] Hz"),
@@ -299,3 +301,30 @@ def test_snapshot_scans_remove_the_in_scan_motion_error_of_the_thesis_matcher():
     # (measured 1.23 m) and about 5 cm off without.
     assert with_motion["epos"].iloc[-1] > 0.5
     assert without["epos"].iloc[-1] < 0.1
+
+
+def test_matchers_without_a_filter_setting_run_in_trials():
+    frame = run_trial(dataclasses.replace(SMALL, matcher="lines", filter_setting=0, seed=1))
+    assert (frame["matcher"] == "lines").all() and frame["usable"].all()
+    assert frame["epos"].iloc[-1] < 0.02  # 2 s of the loop: measured 4 mm
+
+
+def test_heading_failures_flags_trials_past_the_threshold():
+    frame = synthetic()  # headings reach 2 deg: no failure
+    flags = heading_failures(frame, by="matcher")
+    assert flags["failed"].tolist() == [False, False]
+    assert flags["first_time"].isna().all()
+    np.testing.assert_allclose(flags["max_heading_deg"], 2.0)
+    # Trial 1 picks a half turn at 30 s (wrapped: -179 deg is a failure too) and keeps it.
+    turned = frame.copy()
+    late = (turned["replicate"] == 1) & (turned["time"] >= 30.0)
+    turned.loc[late, "eheading"] = math.radians(181.0)
+    flags = heading_failures(turned, by=["matcher"])
+    assert flags["failed"].tolist() == [False, True]
+    assert flags["first_time"].iloc[1] == 30.0 and math.isnan(flags["first_time"].iloc[0])
+    assert flags["max_heading_deg"].iloc[1] == pytest.approx(179.0)
+    assert heading_failures(turned, threshold_deg=179.5)["failed"].sum() == 0
+    with pytest.raises(ValueError, match="threshold_deg"):
+        heading_failures(turned, threshold_deg=180.0)
+    with pytest.raises(ValueError, match="lacks the columns"):
+        heading_failures(turned.drop(columns="eheading"))
