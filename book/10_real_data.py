@@ -587,7 +587,7 @@ for ax, name in zip(axes, LOGS, strict=True):
     ax.set_xlabel("x (m), first pose's frame")
     ax.set_ylabel("y (m)")
     ax.set_title(f"{LOGS[name]}: estimated paths")
-    ax.legend(loc="upper right", fontsize=7)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncols=3, fontsize=7)
 fig.tight_layout()
 plt.show()
 
