@@ -7,6 +7,7 @@ the same run, since the machines are shared and noisy.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import platform
 import statistics
@@ -18,6 +19,7 @@ import numpy as np
 from ladar_core import __version__, datasets
 from ladar_core.frames import relative, wrap_angle
 from ladar_core.io import read_carmen
+from ladar_core.lines import extract_lines
 from ladar_core.matchers import make_matcher
 from ladar_core.open3d_support import cast_rays_open3d, scene_to_open3d
 from ladar_core.raycast import cast_ray_reference, cast_rays
@@ -122,9 +124,11 @@ MATCHER_CASES = {
     "histogram": ("histogram", {}),
     "icp point-to-plane": ("icp", {}),
     "icp point-to-point": ("icp-point", {}),
+    "lines": ("lines", {}),
 }
 
 
+@functools.lru_cache(maxsize=2)
 def _simulated_pairs(n_pairs: int):
     """Consecutive scans of a 10 Hz run of the ant-loop in the ANT-like room, 2 cm noise, each
     scan taken in an instant (a matcher benchmark, not one of in-scan motion)."""
@@ -142,6 +146,7 @@ def _simulated_pairs(n_pairs: int):
     return [(run.scans[k], run.scans[k + 1]) for k in range(count)], truth[:count]
 
 
+@functools.lru_cache(maxsize=2)
 def _intel_pairs(n_pairs: int):
     path = datasets.find("radish/intel.clf.bz2")
     if path is None:
@@ -159,6 +164,36 @@ def _time_pairs(matcher, pairs):
         results.append(matcher.match(reference, current))
         seconds.append(time.perf_counter() - start)
     return float(np.median(seconds)), results
+
+
+def bench_lines(quick: bool) -> dict:
+    """Line extraction per scan: each scan timed once, cold, the median over the scans."""
+    n_scans = 100 if quick else 500
+    sim_pairs, _ = _simulated_pairs(n_scans)
+    simulated = [reference for reference, _ in sim_pairs]
+    intel = [reference for reference, _ in _intel_pairs(n_scans)]
+
+    def per_scan(scans):
+        seconds, counts = [], []
+        extract_lines(scans[0])
+        for scan in scans:
+            start = time.perf_counter()
+            lines = extract_lines(scan)
+            seconds.append(time.perf_counter() - start)
+            counts.append(len(lines))
+        return 1e3 * float(np.median(seconds)), float(np.median(counts))
+
+    sim_ms, sim_lines = per_scan(simulated)
+    case = {
+        "case": f"extract the lines of a 720-point scan ({len(simulated)} simulated, 2 cm)",
+        "median_ms": sim_ms,
+        "lines_per_scan_median": sim_lines,
+        "goal_ms": 2.0,
+    }
+    if intel:
+        case["intel_median_ms"], case["intel_lines_per_scan_median"] = per_scan(intel)
+        case["intel_scans"] = len(intel)
+    return case
 
 
 def bench_matchers(quick: bool) -> dict:
@@ -228,6 +263,7 @@ def main(argv=None) -> int:
         bench_raycast(args.quick),
         bench_simulate_run(args.quick),
         bench_raycast_3d(args.quick),
+        bench_lines(args.quick),
     ]
     matchers = bench_matchers(args.quick)
     report = {
@@ -247,6 +283,12 @@ def main(argv=None) -> int:
             print(
                 f"    {case['speedup']:.0f}x faster than the {case['baseline']}: "
                 f"{case['baseline_median_ms']:.2f} ms"
+            )
+        if "intel_median_ms" in case:
+            print(
+                f"    {case['intel_median_ms']:.3f} ms per Intel scan (180 points, median of "
+                f"{case['intel_scans']}); lines per scan {case['lines_per_scan_median']:.0f} "
+                f"simulated, {case['intel_lines_per_scan_median']:.0f} Intel (medians)"
             )
         if "ratio_to_open3d" in case:
             print(

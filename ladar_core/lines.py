@@ -197,8 +197,8 @@ class LineSet:
     n_points : numpy.ndarray, shape (k,)
         Points fitted to each line.
     chi2 : numpy.ndarray, shape (k,)
-        Sum of squared residuals over the modelled variances (about ``n_points - 2`` on a flat
-        wall with the modelled noise).
+        Sum of squared residuals over the mean modelled variance of the line's points (about
+        ``n_points - 2`` on a flat wall with the modelled noise).
     segment_start, segment_end : numpy.ndarray, shape (s, 2)
         End points of the segments (before fusion), projected onto their own fits, metres.
     segment_line : numpy.ndarray, shape (s,)
@@ -268,31 +268,66 @@ class LineSet:
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class _Points:
-    """The valid points of a scan on separate arrays (metres) with their beams' unit vectors."""
+    """The valid points of a scan and the prefix sums of their moments.
+
+    ``prefix[k, i]`` sums moment ``k`` (of the first nine) over the first ``i`` points, so that
+    the moments of any run of consecutive points are a difference of two columns; ``rows`` holds
+    all 24 per point (and a column of zeros). The 24 moments are the products
+    of the weights ``(1, ux^2, ux uy, uy^2)`` (the beams' unit vectors, for the noise model) with
+    ``(1, x, y, x^2, x y, y^2)`` of the points about their mean ``origin``, in the order: the
+    six with weight 1, the three weights alone, then the three weights times the five others
+    (the first nine suffice for a fit and its chi-square, the rest serve the covariance).
+    """
 
     x: np.ndarray
     y: np.ndarray
     ux: np.ndarray
     uy: np.ndarray
+    origin: np.ndarray
+    prefix: np.ndarray
+    rows: np.ndarray
 
     def __len__(self) -> int:
         return self.x.size
 
+    @classmethod
+    def of(cls, x, y, ux, uy) -> _Points:
+        origin = np.array([x.mean(), y.mean()])
+        xc, yc = x - origin[0], y - origin[1]
+        rows = np.zeros((24, x.size + 1))  # a last column of zeros, see moments
+        rows[0, :-1], rows[1, :-1], rows[2, :-1] = 1.0, xc, yc
+        rows[3, :-1], rows[4, :-1], rows[5, :-1] = xc * xc, xc * yc, yc * yc
+        rows[6, :-1], rows[7, :-1], rows[8, :-1] = ux * ux, ux * uy, uy * uy
+        rows[9:24] = (rows[6:9, None, :] * rows[None, 1:6, :]).reshape(15, -1)
+        prefix = np.zeros((9, x.size + 1))
+        np.cumsum(rows[:9, :-1], axis=1, out=prefix[:, 1:])
+        return cls(x, y, ux, uy, origin, prefix, rows)
+
+    def moments(self, starts, stops, rows: int = 24) -> np.ndarray:
+        """The first ``rows`` (9 or 24) moments of the runs ``[starts, stops)``, shape
+        (rows, g); the runs must be disjoint and sorted for all 24."""
+        head = self.prefix[:, stops] - self.prefix[:, starts]
+        if rows == 9:
+            return head
+        # The covariance moments are summed only when asked for, run by run.
+        bounds = np.column_stack([starts, stops]).ravel()
+        tail = np.add.reduceat(self.rows[9:], bounds, axis=1)[:, ::2]
+        return np.concatenate([head, tail])
+
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class _Fits:
-    """Total-least-squares fits of groups of points, one entry per group (shape (g,) each)."""
+    """Total-least-squares fits of groups of points, from their moments (shapes (g,))."""
 
     count: np.ndarray
-    cx: np.ndarray  # centroid
+    cx: np.ndarray  # centroid, sensor frame
     cy: np.ndarray
-    cxx: np.ndarray  # scatter of the centred points
-    cyy: np.ndarray
-    cxy: np.ndarray
     nx: np.ndarray  # unit normal, oriented so that rho >= 0
     ny: np.ndarray
     rho: np.ndarray
     spread: np.ndarray  # sum of squared positions along the line about the centroid
+    chi2: np.ndarray  # sum of squared residuals over the mean modelled variance
+    covariance: np.ndarray | None  # (g, 2, 2) of (rho, theta)
 
     @property
     def theta(self) -> np.ndarray:
@@ -304,55 +339,90 @@ class _Fits:
         return self.nx * self.cy - self.ny * self.cx
 
 
-def _tls(count, cx, cy, cxx, cyy, cxy) -> _Fits:
-    """Line fits from the centroids and the scatter of groups of points."""
+def _variance_sum(cfg, moments, nx, ny):
+    """Sum of the modelled variance across a line of normal ``(nx, ny)`` over each group: the
+    range noise projected on the normal, ``range_sigma^2 (n . u)^2``, plus ``min_sigma^2``."""
+    r2 = cfg.range_sigma**2
+    return (
+        r2 * (nx * nx * moments[6] + 2.0 * nx * ny * moments[7] + ny * ny * moments[8])
+        + cfg.min_sigma**2 * moments[0]
+    )
+
+
+def _variance_moments(cfg, moments, nx, ny) -> np.ndarray:
+    """The same times ``(x, y, x^2, x y, y^2)``, shape (5, g)."""
+    r2 = cfg.range_sigma**2
+    return (
+        r2 * (nx * nx * moments[9:14] + 2.0 * nx * ny * moments[14:19] + ny * ny * moments[19:24])
+        + cfg.min_sigma**2 * moments[1:6]
+    )
+
+
+def _fits(cfg: LineConfig, moments: np.ndarray, origin, covariance: bool = True) -> _Fits:
+    """Line fits of groups of points from their moments (24, g).
+
+    With each point displaced by ``e_i`` along the normal, a total-least-squares fit moves by
+    ``d theta = -sum(t_i e_i) / S`` and ``d rho = mean(e) - t_c sum(t_i e_i) / S``, where ``t_i``
+    is the point's position along the line from the centroid, ``t_c`` the centroid's from the
+    foot of the normal and ``S = sum(t_i^2)``; the covariance follows from the modelled variances
+    of the ``e_i``, scaled up by the reduced chi-square where the residuals exceed them.
+    """
+    n = moments[0]
+    mx, my = moments[1] / n, moments[2] / n
+    cxx = moments[3] - moments[1] * mx
+    cxy = moments[4] - moments[1] * my
+    cyy = moments[5] - moments[2] * my
+    half, deviation = 0.5 * (cxx + cyy), np.hypot(0.5 * (cxx - cyy), cxy)
     along = 0.5 * np.arctan2(2.0 * cxy, cxx - cyy)  # direction of the largest scatter
     nx, ny = -np.sin(along), np.cos(along)
+    cx, cy = mx + origin[0], my + origin[1]
     rho = nx * cx + ny * cy
     flip = np.where(rho < 0, -1.0, 1.0)
-    spread = 0.5 * (cxx + cyy) + np.hypot(0.5 * (cxx - cyy), cxy)
-    return _Fits(count, cx, cy, cxx, cyy, cxy, nx * flip, ny * flip, rho * flip, spread)
+    nx, ny, rho = nx * flip, ny * flip, rho * flip
+    spread = half + deviation
+    s0 = _variance_sum(cfg, moments, nx, ny)
+    chi2 = np.maximum(half - deviation, 0.0) * n / s0
+    cov = None
+    if covariance:
+        v = _variance_moments(cfg, moments, nx, ny)  # times x, y, x^2, x y, y^2
+        dx, dy = -ny, nx
+        tau = dx * mx + dy * my
+        linear = dx * v[0] + dy * v[1]
+        s1 = linear - tau * s0
+        s2 = dx * dx * v[2] + 2.0 * dx * dy * v[3] + dy * dy * v[4] - 2.0 * tau * linear
+        s2 += tau * tau * s0
+        t_c = dx * cx + dy * cy
+        big_s = np.maximum(spread, 1e-300)
+        scale = np.maximum(1.0, chi2 / np.maximum(n - 2.0, 1.0))
+        cov = np.empty((n.size, 2, 2))
+        cov[:, 0, 0] = s0 / n**2 - 2.0 * t_c * s1 / (n * big_s) + t_c**2 * s2 / big_s**2
+        cov[:, 0, 1] = -s1 / (n * big_s) + t_c * s2 / big_s**2
+        cov[:, 1, 0] = cov[:, 0, 1]
+        cov[:, 1, 1] = s2 / big_s**2
+        cov *= scale[:, None, None]
+    return _Fits(n, cx, cy, nx, ny, rho, spread, chi2, cov)
 
 
-def _group_fits(pts: _Points, label: np.ndarray, groups: int) -> _Fits:
-    """Fits of the points with each label in ``range(groups)`` (labels < 0 are left out; every
-    group must have points), from the centred points for accuracy far from the sensor."""
-    keep = label >= 0
-    lab, x, y = label[keep], pts.x[keep], pts.y[keep]
-    count = np.bincount(lab, minlength=groups).astype(float)
-    cx = np.bincount(lab, x, minlength=groups) / count
-    cy = np.bincount(lab, y, minlength=groups) / count
-    dx, dy = x - cx[lab], y - cy[lab]
-    cxx = np.bincount(lab, dx * dx, minlength=groups)
-    cyy = np.bincount(lab, dy * dy, minlength=groups)
-    cxy = np.bincount(lab, dx * dy, minlength=groups)
-    return _tls(count, cx, cy, cxx, cyy, cxy)
+def _passes(cfg, fits: _Fits) -> np.ndarray:
+    """The fidelity test: chi-square of each fit below the ``fidelity_level`` quantile."""
+    return fits.chi2 <= chi2_quantile(cfg.fidelity_level, np.maximum(fits.count - 2, 1))
 
 
-def _noise_variance(cfg: LineConfig, nx, ny, ux, uy):
-    """Variance of points across a line with normal ``(nx, ny)`` seen along the beams
-    ``(ux, uy)``: the range noise projected on the normal, plus the floor."""
-    return (cfg.range_sigma * (nx * ux + ny * uy)) ** 2 + cfg.min_sigma**2
+def _point_ratios(cfg, pts: _Points, index, group, fits: _Fits) -> np.ndarray:
+    """Squared residuals over modelled variances of the points ``index`` against the lines
+    ``group`` of ``fits``."""
+    nx, ny = fits.nx[group], fits.ny[group]
+    residual = nx * pts.x[index] + ny * pts.y[index] - fits.rho[group]
+    across = nx * pts.ux[index] + ny * pts.uy[index]
+    return residual * residual / (cfg.range_sigma**2 * across * across + cfg.min_sigma**2)
 
 
 def _windows(cfg: LineConfig, pts: _Points, run: np.ndarray) -> np.ndarray:
     """Mask of the windows (by first point, shape (m - window + 1,)) that lie on a line."""
-    w = cfg.window
-    m = len(pts)
-    x = pts.x - pts.x.mean()
-    y = pts.y - pts.y.mean()
-    moments = np.zeros((5, m + 1))
-    np.cumsum(np.stack([x, y, x * x, y * y, x * y]), axis=1, out=moments[:, 1:])
-    sx, sy, sxx, syy, sxy = moments[:, w:] - moments[:, :-w]
-    cxx = sxx - sx * sx / w
-    cyy = syy - sy * sy / w
-    cxy = sxy - sx * sy / w
-    residual = 0.5 * (cxx + cyy) - np.hypot(0.5 * (cxx - cyy), cxy)  # smallest eigenvalue
-    along = 0.5 * np.arctan2(2.0 * cxy, cxx - cyy)
-    mid = slice(w // 2, m - w + 1 + w // 2)  # the middle beam of each window
-    variance = _noise_variance(cfg, -np.sin(along), np.cos(along), pts.ux[mid], pts.uy[mid])
+    w, m = cfg.window, len(pts)
+    fits = _fits(cfg, pts.prefix[:, w:] - pts.prefix[:, : m - w + 1], pts.origin, False)
     same_run = run[w - 1 :] == run[: m - w + 1]
-    return same_run & (residual <= float(chi2_quantile(cfg.fidelity_level, w - 2)) * variance)
+    return same_run & (fits.chi2 <= float(chi2_quantile(cfg.fidelity_level, w - 2)))
 
 
 def _true_runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -363,30 +433,12 @@ def _true_runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
 
 
-def _segment_labels(starts: np.ndarray, stops: np.ndarray, m: int) -> np.ndarray:
-    """Label per point (-1 outside) of disjoint, sorted index ranges ``[starts, stops)``."""
-    marks = np.zeros(m + 1, dtype=np.intp)
-    marks[starts] += 1
-    marks[stops] -= 1
-    ordinal = np.cumsum(np.bincount(starts, minlength=m + 1)[:-1]) - 1
-    return np.where(np.cumsum(marks[:-1]) > 0, ordinal, -1)
-
-
-def _residual_chi2(cfg, pts: _Points, label, fits: _Fits):
-    """Mask of the labelled points, their modelled variances across their lines, their squared
-    residuals over those, and the sums per group."""
-    keep = label >= 0
-    lab = label[keep]
-    nx, ny = fits.nx[lab], fits.ny[lab]
-    residual = nx * pts.x[keep] + ny * pts.y[keep] - fits.rho[lab]
-    variance = _noise_variance(cfg, nx, ny, pts.ux[keep], pts.uy[keep])
-    ratio = residual * residual / variance
-    return keep, variance, ratio, np.bincount(lab, ratio, minlength=fits.rho.size)
-
-
-def _passes(cfg, chi2, count) -> np.ndarray:
-    """The fidelity test of fits of ``count`` points with total ``chi2``."""
-    return chi2 <= chi2_quantile(cfg.fidelity_level, np.maximum(count - 2, 1))
+def _members(starts: np.ndarray, stops: np.ndarray):
+    """Indices of the points of disjoint, sorted runs ``[starts, stops)`` and the run of each."""
+    count = stops - starts
+    group = np.repeat(np.arange(starts.size), count)
+    index = np.arange(group.size) + np.repeat(starts - (np.cumsum(count) - count), count)
+    return index, group
 
 
 def _split_failing(cfg: LineConfig, pts: _Points, starts, stops):
@@ -398,28 +450,24 @@ def _split_failing(cfg: LineConfig, pts: _Points, starts, stops):
     with one degree of freedom at ``1 - (1 - fidelity_level) / n``, a Bonferroni bound over its
     ``n`` points): the sum alone misses a few points of another wall at the end of a long
     segment, where short windows cannot see a blunt corner through the noise.
-
-    Returns the surviving ranges, their labels per point and their fits (None when no segment
-    survives).
     """
-    m = len(pts)
     for round_ in range(cfg.max_split_rounds + 1):
         keep = (stops - starts) >= cfg.min_segment_points
         starts, stops = starts[keep], stops[keep]
         if starts.size == 0:
-            return starts, stops, None, None
-        label = _segment_labels(starts, stops, m)
-        fits = _group_fits(pts, label, starts.size)
-        _, _, ratio, chi2 = _residual_chi2(cfg, pts, label, fits)
+            break
+        fits = _fits(cfg, pts.moments(starts, stops, 9), pts.origin, False)
+        index, group = _members(starts, stops)
         count = stops - starts
+        ratio = _point_ratios(cfg, pts, index, group, fits)
         worst = np.maximum.reduceat(ratio, np.cumsum(count) - count)
-        fail = ~_passes(cfg, chi2, fits.count) | (worst > _outlier_limit(cfg.fidelity_level, count))
+        fail = ~_passes(cfg, fits) | (worst > _outlier_limit(cfg.fidelity_level, count))
         if not fail.any() or round_ == cfg.max_split_rounds:
-            return starts, stops, label, fits
+            break
         # Distance of every point of a failing segment to the chord between its end points.
         failing = np.flatnonzero(fail)
-        index = np.flatnonzero(fail[label] & (label >= 0))
-        group = label[index]
+        inside = fail[group]
+        index, group = index[inside], group[inside]
         ax, ay = pts.x[starts[group]], pts.y[starts[group]]
         bx, by = pts.x[stops[group] - 1] - ax, pts.y[stops[group] - 1] - ay
         distance = np.abs(bx * (pts.y[index] - ay) - by * (pts.x[index] - ax))
@@ -432,129 +480,106 @@ def _split_failing(cfg: LineConfig, pts: _Points, starts, stops):
         new_stops = np.concatenate([stops[~fail], split_at, stops[failing]])
         order = np.argsort(new_starts, kind="stable")
         starts, stops = new_starts[order], new_stops[order]
-    raise AssertionError("unreachable")
+    return starts, stops
 
 
-def _line_covariance(cfg, pts: _Points, label, fits: _Fits):
-    """Covariance of ``(rho, theta)`` of each group's fit and its chi-square, shapes (g, 2, 2)
-    and (g,).
-
-    With each point displaced by ``e_i`` along the normal, a total-least-squares fit moves by
-    ``d theta = -sum(t_i e_i) / S`` and ``d rho = mean(e) - t_c sum(t_i e_i) / S``, where ``t_i``
-    is the point's position along the line from the centroid, ``t_c`` the centroid's from the
-    foot of the normal and ``S = sum(t_i^2)``. Where the residuals exceed what the modelled noise
-    explains, the covariance is scaled by the reduced chi-square.
-    """
-    g = fits.rho.size
-    keep, variance, _, chi2 = _residual_chi2(cfg, pts, label, fits)
-    lab = label[keep]
-    t = fits.nx[lab] * (pts.y[keep] - fits.cy[lab]) - fits.ny[lab] * (pts.x[keep] - fits.cx[lab])
-    s0 = np.bincount(lab, variance, minlength=g)
-    s1 = np.bincount(lab, variance * t, minlength=g)
-    s2 = np.bincount(lab, variance * t * t, minlength=g)
-    n, spread, t_c = fits.count, np.maximum(fits.spread, 1e-300), fits.t_c
-    scale = np.maximum(1.0, chi2 / np.maximum(n - 2.0, 1.0))
-    cov = np.empty((g, 2, 2))
-    cov[:, 0, 0] = s0 / n**2 - 2.0 * t_c * s1 / (n * spread) + t_c**2 * s2 / spread**2
-    cov[:, 0, 1] = -s1 / (n * spread) + t_c * s2 / spread**2
-    cov[:, 1, 0] = cov[:, 0, 1]
-    cov[:, 1, 1] = s2 / spread**2
-    cov *= scale[:, None, None]
-    return cov, chi2
-
-
-def _refine_boundaries(cfg, pts: _Points, run, starts, stops, label, distance, core: _Fits):
-    """Label per point after moving each boundary between neighbouring, non-collinear segments
-    of a stretch to where the two fits explain the points best.
+def _refine_boundaries(cfg, pts: _Points, run, starts, stops, core: _Fits, distance):
+    """Move each boundary between neighbouring, non-collinear segments of a stretch to where
+    the two fits explain the points best; returns the new ``starts, stops``.
 
     Near a corner the windows cannot tell within the noise which wall the last few points belong
     to, and a point of the other wall at a segment's end tilts its fit. Around each boundary
     (``window`` points to either side, and the gap between the segments) the split that minimises
     the summed squared residuals over their variances is taken, the residuals from the
-    segments' ``core`` fits (without their end points); points there that fit neither
-    line (beyond the ``fidelity_level`` quantile of chi-square with one degree of freedom) are
-    left out. Boundaries between segments that pass the collinearity test (``distance``, the
-    squared Mahalanobis distances of the segments' lines) are left alone: they will be fused, and
-    moving them would only fit the noise.
+    segments' ``core`` fits (without their end points). Boundaries between segments that pass
+    the collinearity test (``distance``, the squared Mahalanobis distances of the segments'
+    lines) are left alone: they will be fused, and moving them would only fit the noise.
     """
-    m = len(pts)
     w = cfg.window
     collinear = np.diagonal(distance, offset=1) <= -2.0 * math.log(cfg.fusion_alpha)
     left = np.flatnonzero(
         (run[starts[1:]] == run[stops[:-1] - 1]) & (starts[1:] - stops[:-1] <= w) & ~collinear
     )
     if left.size == 0:
-        return label
-    label = label.copy()
+        return starts, stops
     right = left + 1
-    fits = core
     lo = np.maximum(stops[left] - w, (starts[left] + stops[left]) // 2)
     hi = np.minimum(starts[right] + w, (starts[right] + stops[right] + 1) // 2)
     width = int((hi - lo).max())
     inside = np.arange(width) < (hi - lo)[:, None]
-    index = np.minimum(lo[:, None] + np.arange(width), m - 1)
-    x, y, ux, uy = pts.x[index], pts.y[index], pts.ux[index], pts.uy[index]
-
-    def misfit(segment):
-        nx, ny = fits.nx[segment][:, None], fits.ny[segment][:, None]
-        residual = nx * x + ny * y - fits.rho[segment][:, None]
-        return np.where(inside, residual**2 / _noise_variance(cfg, nx, ny, ux, uy), 0.0)
-
-    r_left, r_right = misfit(left), misfit(right)
+    index = np.minimum(lo[:, None] + np.arange(width), len(pts) - 1)
+    shape = index.shape
+    r_left = _point_ratios(cfg, pts, index.ravel(), np.repeat(left, width), core).reshape(shape)
+    r_right = _point_ratios(cfg, pts, index.ravel(), np.repeat(right, width), core).reshape(shape)
     cost = np.zeros((left.size, width + 1))
-    np.cumsum(r_left - r_right, axis=1, out=cost[:, 1:])
+    np.cumsum(np.where(inside, r_left - r_right, 0.0), axis=1, out=cost[:, 1:])
     cost = np.where(np.arange(width + 1) <= (hi - lo)[:, None], cost, np.inf)
-    split = np.argmin(cost, axis=1)  # the common term, the sum of r_right, is left out
-    to_left = np.arange(width) < split[:, None]
-    own = np.where(to_left, r_left, r_right)
-    limit = float(chi2_quantile(cfg.fidelity_level, 1))
-    new = np.where(own <= limit, np.where(to_left, left[:, None], right[:, None]), -1)
-    label[index[inside]] = new[inside]
-    return label
+    split = lo + np.argmin(cost, axis=1)  # the common term, the sum of r_right, is left out
+    starts, stops = starts.copy(), stops.copy()
+    stops[left], starts[right] = split, split
+    return starts, stops
 
 
-def _trim_ends(cfg, pts: _Points, label, core_label, core: _Fits, core_chi2) -> np.ndarray:
-    """Leave out the end points of segments that do not fit the rest of their segment.
+def _trim_ends(cfg, pts: _Points, starts, stops, core: _Fits, trim):
+    """Cut segments short where their end points do not fit the rest; the new ``starts, stops``.
 
     A point of another wall at the end of a segment (at a corner whose other side has too few
     points for a segment of its own, or after a range jump) is within the noise for the windows
-    but tilts the segment's fit. Every point of a segment outside its core (``core_label``, the
-    segment without its ``window // 2`` end points) is compared with the core's fit: it is left
-    out when its squared residual over its modelled variance exceeds the ``fidelity_level``
-    quantile of chi-square with one degree of freedom times the core's own reduced chi-square
-    (so that on noise-free data any point off the line goes, and on noisy data about
-    ``1 - fidelity_level`` of the end points).
+    but tilts the segment's fit. The ``trim`` points at either end of a segment are compared with
+    the ``core`` fit of the segment without them: the segment ends before the outermost point
+    whose squared residual over its modelled variance exceeds the ``fidelity_level`` quantile of
+    chi-square with one degree of freedom times the core's own reduced chi-square (so that on
+    noise-free data any point off the line goes, and on noisy data about ``1 - fidelity_level``
+    of the end points).
     """
-    zone = np.flatnonzero((label >= 0) & (label != core_label))
-    if zone.size == 0:
-        return label
-    g = label[zone]
-    nx, ny = core.nx[g], core.ny[g]
-    residual = nx * pts.x[zone] + ny * pts.y[zone] - core.rho[g]
-    ratio = residual**2 / _noise_variance(cfg, nx, ny, pts.ux[zone], pts.uy[zone])
-    scale = np.maximum(core_chi2 / np.maximum(core.count - 2.0, 1.0), 1e-8)
-    drop = zone[ratio > float(chi2_quantile(cfg.fidelity_level, 1)) * scale[g]]
-    if drop.size == 0:
-        return label
-    label = label.copy()
-    label[drop] = -1
-    return label
+    end = int(trim.max()) if trim.size else 0
+    if end == 0:
+        return starts, stops
+    scale = np.maximum(core.chi2 / np.maximum(core.count - 2.0, 1.0), 1e-8)
+    limit = float(chi2_quantile(cfg.fidelity_level, 1)) * scale
+    step = np.arange(end)
+    group = np.repeat(np.arange(starts.size), end)
+    cut = []
+    for index in (starts[:, None] + step, stops[:, None] - 1 - step):  # outward in, each end
+        index = np.clip(index, 0, len(pts) - 1)
+        bad = _point_ratios(cfg, pts, index.ravel(), group, core).reshape(index.shape)
+        bad = (bad > limit[:, None]) & (step < trim[:, None])
+        # Points up to the innermost bad one go.
+        cut.append(np.where(bad.any(axis=1), end - np.argmax(bad[:, ::-1], axis=1), 0))
+    return starts + cut[0], stops - cut[1]
 
 
-def _pair_distances(rho, theta, cov, rows, cols) -> np.ndarray:
-    """Squared Mahalanobis distances between lines ``rows`` and ``cols``, shape
-    (len(rows), len(cols)); a line seen with its normal reversed counts as the same line."""
-    d_theta = np.mod(theta[rows][:, None] - theta[cols][None, :] + math.pi, TWO_PI) - math.pi
-    d_rho = rho[rows][:, None] - rho[cols][None, :]
+def _pair_distances(rho, theta, cov) -> np.ndarray:
+    """Squared Mahalanobis distances between all pairs of lines, shape (g, g); a line seen with
+    its normal reversed counts as the same line."""
+    d_theta = np.mod(theta[:, None] - theta[None, :] + math.pi, TWO_PI) - math.pi
+    d_rho = rho[:, None] - rho[None, :]
     flipped = np.abs(d_theta) > 0.5 * math.pi
     if flipped.any():
         d_theta = np.where(flipped, np.mod(d_theta, TWO_PI) - math.pi, d_theta)
-        d_rho = np.where(flipped, rho[rows][:, None] + rho[cols][None, :], d_rho)
-    c = cov[rows][:, None] + cov[cols][None, :]
+        d_rho = np.where(flipped, rho[:, None] + rho[None, :], d_rho)
+    c = cov[:, None] + cov[None, :]
     a, b, d = c[..., 0, 0], c[..., 0, 1], c[..., 1, 1]
     det = a * d - b * b
     q = (d * d_rho**2 - 2.0 * b * d_rho * d_theta + a * d_theta**2) / np.where(det > 0, det, 1.0)
     return np.where(det > 0, q, np.inf)
+
+
+def _points_fit_lines(cfg, moments, origin, fits: _Fits) -> np.ndarray:
+    """Chi-square of the points of each group ``a`` (moments (24, g)) against the line of each
+    group ``b``, shape (g, g): the squared residuals over the mean modelled variance."""
+    nx, ny = fits.nx[None, :], fits.ny[None, :]
+    rho = fits.rho[None, :] - nx * origin[0] - ny * origin[1]  # about the moments' origin
+    m = moments[:, :, None]  # (24, g, 1)
+    squares = (
+        nx * nx * m[3]
+        + 2.0 * nx * ny * m[4]
+        + ny * ny * m[5]
+        - 2.0 * rho * (nx * m[1] + ny * m[2])
+        + rho * rho * m[0]
+    )
+    variance = _variance_sum(cfg, m, nx, ny) / m[0]
+    return np.maximum(squares, 0.0) / variance
 
 
 def _components(adjacent: np.ndarray) -> np.ndarray:
@@ -566,116 +591,91 @@ def _components(adjacent: np.ndarray) -> np.ndarray:
         if np.array_equal(grown, reach):
             break
         reach = grown
-    root = np.argmax(reach, axis=1)
-    return np.unique(root, return_inverse=True)[1]
+    return np.unique(np.argmax(reach, axis=1), return_inverse=True)[1]
 
 
-def _fuse(cfg, pts: _Points, label, fits: _Fits, cov, distance):
-    """Fuse collinear segments. Returns the line of each segment (numbered 0, 1, ...), the label
-    of each point by line and the fits of the lines.
+def _group_moments(moments, group, groups: int) -> np.ndarray:
+    """Moments (24, s) summed by ``group`` (s,), shape (24, groups)."""
+    one_hot = np.zeros((moments.shape[1], groups))
+    one_hot[np.arange(group.size), group] = 1.0
+    return moments @ one_hot
+
+
+def _fuse(cfg, pts: _Points, moments, fits: _Fits):
+    """Fuse collinear segments; the line of each segment (numbered 0, 1, ...) and the lines'
+    fits.
 
     Two segments are collinear when their ``(rho, theta)`` differ by less than the
-    ``1 - fusion_alpha`` quantile of chi-square with 2 degrees of freedom (``distance`` holds
-    the squared Mahalanobis distances, shape (s, s)), or when the points of the shorter one fit
-    the longer one's line within the same quantile of chi-square with as many degrees of freedom
-    as it has points (a short, noisy segment is judged by its points rather than by its poorly
-    known direction). Collinear segments are joined (connected components); a joined group
-    whose common fit fails the fidelity test is fused again closest pair first, each fusion
-    checked on the common fit so far.
+    ``1 - fusion_alpha`` quantile of chi-square with 2 degrees of freedom, or when the points of
+    the shorter one fit the longer one's line within the same quantile of chi-square with as
+    many degrees of freedom as it has points (a short, noisy segment is judged by its points
+    rather than by its poorly known direction). Collinear segments are joined (connected
+    components); a joined group whose common fit fails the fidelity test is fused again closest
+    pair first, each fusion checked on the common fit so far.
     """
     s = fits.rho.size
     if s < 2:
-        return np.arange(s), label, fits
+        return np.zeros(s, dtype=np.intp), fits
     limit = -2.0 * math.log(cfg.fusion_alpha)  # chi-square quantile, 2 degrees of freedom
-    # chi2[i, j]: the points of segment i against the line of segment j.
-    inside = np.flatnonzero(label >= 0)
-    x, y, ux, uy = (
-        pts.x[inside, None],
-        pts.y[inside, None],
-        pts.ux[inside, None],
-        pts.uy[inside, None],
-    )
-    residual = fits.nx * x + fits.ny * y - fits.rho
-    ratio = residual**2 / _noise_variance(cfg, fits.nx, fits.ny, ux, uy)
-    lab = label[inside]
-    heads = np.flatnonzero(np.concatenate([[True], lab[1:] != lab[:-1]]))
-    chi2 = np.add.reduceat(ratio, heads, axis=0)
+    distance = _pair_distances(fits.rho, fits.theta, fits.covariance)
+    chi2 = _points_fit_lines(cfg, moments, pts.origin, fits)
     longer = fits.count[None, :] >= fits.count[:, None]
     fits_line = longer & (chi2 <= chi2_quantile(1.0 - cfg.fusion_alpha, fits.count)[:, None])
     group = _components((distance <= limit) | fits_line | fits_line.T)
     n_groups = int(group.max()) + 1
     if n_groups == s:
-        return group, label, fits
-    point_group = np.where(label >= 0, group[label], -1)
-    joined = _group_fits(pts, point_group, n_groups)
+        return group, fits
+    joined = _fits(cfg, _group_moments(moments, group, n_groups), pts.origin)
     members = np.bincount(group, minlength=n_groups)
-    bad = (members > 1) & ~_passes(
-        cfg, _residual_chi2(cfg, pts, point_group, joined)[3], joined.count
-    )
-    if not bad.any():
-        return group, point_group, joined
+    bad = np.flatnonzero((members > 1) & ~_passes(cfg, joined))
+    if bad.size == 0:
+        return group, joined
     group = group.copy()
-    for g in np.flatnonzero(bad):
+    for g in bad:
         segments = np.flatnonzero(group == g)
-        group[segments] = s + _fuse_greedily(cfg, pts, label, fits, cov, segments, limit)
+        group[segments] = s + segments[_fuse_greedily(cfg, pts, moments[:, segments], limit)]
     group = np.unique(group, return_inverse=True)[1]
-    point_group = np.where(label >= 0, group[label], -1)
-    return group, point_group, _group_fits(pts, point_group, int(group.max()) + 1)
+    return group, _fits(cfg, _group_moments(moments, group, int(group.max()) + 1), pts.origin)
 
 
-def _fuse_greedily(cfg, pts, label, fits, cov, segments, limit) -> np.ndarray:
-    """Closest-pair-first fusion of a few segments, each fusion kept only when the common fit
-    passes the fidelity test. Returns a group index (a segment number) per segment."""
-    group = segments.copy()
-    rho, theta, cov = fits.rho.copy(), fits.theta.copy(), cov.copy()
+def _fuse_greedily(cfg, pts: _Points, moments, limit) -> np.ndarray:
+    """Closest-pair-first fusion of a few segments (moments (24, k)), each fusion kept only when
+    the common fit passes the fidelity test. Returns a group (a segment number) per segment."""
+    group = np.arange(moments.shape[1])
     while True:
         roots = np.unique(group)
-        distance = _pair_distances(rho, theta, cov, roots, roots)
+        merged = _group_moments(moments, np.searchsorted(roots, group), roots.size)
+        fits = _fits(cfg, merged, pts.origin)
+        distance = _pair_distances(fits.rho, fits.theta, fits.covariance)
         np.fill_diagonal(distance, np.inf)
         order = np.argsort(distance, axis=None)
         for flat in order[distance.ravel()[order] <= limit]:
-            i, j = roots[flat // roots.size], roots[flat % roots.size]
-            trial = np.where(group == j, i, group)
-            sub = np.where(np.isin(label, segments[trial == i]), 0, -1)
-            fit = _group_fits(pts, sub, 1)
-            one_cov, chi2 = _line_covariance(cfg, pts, sub, fit)
-            if _passes(cfg, chi2, fit.count)[0]:
-                group, rho[i], theta[i], cov[i] = trial, fit.rho[0], fit.theta[0], one_cov[0]
+            i, j = divmod(int(flat), roots.size)
+            trial = _fits(cfg, merged[:, i : i + 1] + merged[:, j : j + 1], pts.origin, False)
+            if _passes(cfg, trial)[0]:
+                group = np.where(group == roots[j], roots[i], group)
                 break
         else:
             return group
 
 
-def _end_points(pts: _Points, label, fits: _Fits):
-    """End points of each group's points projected onto its line, in scan order, and the
-    extent along it; shapes (g, 2), (g, 2), (g,)."""
-    inside = np.flatnonzero(label >= 0)
-    lab = label[inside]
-    t = fits.nx[lab] * (pts.y[inside] - fits.cy[lab]) - fits.ny[lab] * (
-        pts.x[inside] - fits.cx[lab]
-    )
-    order = np.argsort(lab, kind="stable")  # by group, then in scan order
-    lab_sorted, t_sorted = lab[order], t[order]
-    heads = np.flatnonzero(np.concatenate([[True], lab_sorted[1:] != lab_sorted[:-1]]))
-    tails = np.concatenate([heads[1:], [lab_sorted.size]]) - 1
-    t_lo = np.minimum.reduceat(t_sorted, heads)
-    t_hi = np.maximum.reduceat(t_sorted, heads)
-    forward = t_sorted[tails] >= t_sorted[heads]
-    along = fits.t_c[:, None] + np.stack(
-        [np.where(forward, t_lo, t_hi), np.where(forward, t_hi, t_lo)], axis=1
-    )
-    ends_x = fits.nx[:, None] * fits.rho[:, None] - fits.ny[:, None] * along
-    ends_y = fits.ny[:, None] * fits.rho[:, None] + fits.nx[:, None] * along
-    ends = np.stack([ends_x, ends_y], axis=2)  # (g, 2 ends, 2 coordinates)
-    return ends[:, 0], ends[:, 1], t_hi - t_lo
-
-
-def _compact(label: np.ndarray) -> tuple[np.ndarray, int]:
-    """Labels renumbered 0, 1, ... in order (-1 kept), and how many there are."""
-    present = np.zeros(int(label.max()) + 1 if label.size else 0, dtype=bool)
-    present[label[label >= 0]] = True
-    renumber = np.cumsum(present) - 1
-    return np.where(label >= 0, renumber[np.maximum(label, 0)], -1), int(present.sum())
+def _exact_fits(pts: _Points, label: np.ndarray, groups: int):
+    """Centroids and normals (oriented to ``rho >= 0``) of the points with each label, from the
+    points centred on their group's mean (for full accuracy on noise-free scans)."""
+    keep = label >= 0
+    lab, x, y = label[keep], pts.x[keep], pts.y[keep]
+    count = np.bincount(lab, minlength=groups)
+    cx = np.bincount(lab, x, minlength=groups) / count
+    cy = np.bincount(lab, y, minlength=groups) / count
+    dx, dy = x - cx[lab], y - cy[lab]
+    cxx = np.bincount(lab, dx * dx, minlength=groups)
+    cyy = np.bincount(lab, dy * dy, minlength=groups)
+    cxy = np.bincount(lab, dx * dy, minlength=groups)
+    along = 0.5 * np.arctan2(2.0 * cxy, cxx - cyy)
+    nx, ny = -np.sin(along), np.cos(along)
+    rho = nx * cx + ny * cy
+    flip = np.where(rho < 0, -1.0, 1.0)
+    return nx * flip, ny * flip, rho * flip
 
 
 def extract_lines(scan: Scan, config: LineConfig | None = None) -> LineSet:
@@ -702,69 +702,82 @@ def extract_lines(scan: Scan, config: LineConfig | None = None) -> LineSet:
     valid = scan.valid
     angles, ranges = scan.angles[valid], scan.ranges[valid]
     ux, uy = np.cos(angles), np.sin(angles)
-    pts = _Points(ranges * ux, ranges * uy, ux, uy)
-    points = np.column_stack([pts.x, pts.y])
-    m = len(pts)
+    x, y = ranges * ux, ranges * uy
+    points = np.column_stack([x, y])
+    m = x.size
     if m < max(cfg.window, cfg.min_segment_points):
         return LineSet.empty(points)
     # Imported here: the line matcher imports this module, and the matchers package it.
     from .matchers.features import split_runs
 
     run = split_runs(points, angles, gap_factor=cfg.gap_factor, min_gap=cfg.min_gap)
+    pts = _Points.of(x, y, ux, uy)
     first, last = _true_runs(_windows(cfg, pts, run))
     starts, stops = first, last - 1 + cfg.window
     stops[:-1] = np.minimum(stops[:-1], starts[1:])  # neighbouring segments share no point
-    starts, stops, label, range_fits = _split_failing(cfg, pts, starts, stops)
-    if range_fits is None:
+    starts, stops = _split_failing(cfg, pts, starts, stops)
+    if starts.size == 0:
         return LineSet.empty(points)
     # Each segment's core: without its window // 2 end points, where a corner can hide.
     end = cfg.window // 2
     trim = np.where(stops - starts >= 2 * end + cfg.min_segment_points, end, 0)
-    core_label = _segment_labels(starts + trim, stops - trim, m)
-    core = _group_fits(pts, core_label, starts.size)
-    core_cov, core_chi2 = _line_covariance(cfg, pts, core_label, core)
-    every = np.arange(starts.size)
-    distance = _pair_distances(core.rho, core.theta, core_cov, every, every)
-    seg_label = _refine_boundaries(cfg, pts, run, starts, stops, label, distance, core)
-    seg_label = _trim_ends(cfg, pts, seg_label, core_label, core, core_chi2)
-    if seg_label is label:
-        seg_fits = range_fits
-        seg_cov, _ = _line_covariance(cfg, pts, label, range_fits)
-        distance = _pair_distances(seg_fits.rho, seg_fits.theta, seg_cov, every, every)
-    else:
-        # Drop segments that the moved boundaries and trimmed ends left too short, and number
-        # the rest again.
-        count = np.bincount(seg_label[seg_label >= 0], minlength=starts.size)
-        short = count[np.maximum(seg_label, 0)] < cfg.min_segment_points
-        seg_label, n_seg = _compact(np.where(short, -1, seg_label))
-        if n_seg == 0:
-            return LineSet.empty(points)
-        seg_fits = _group_fits(pts, seg_label, n_seg)
-        seg_cov, _ = _line_covariance(cfg, pts, seg_label, seg_fits)
-        every = np.arange(n_seg)
-        distance = _pair_distances(seg_fits.rho, seg_fits.theta, seg_cov, every, every)
-    group, label, fits = _fuse(cfg, pts, seg_label, seg_fits, seg_cov, distance)
-    start, end, extent = _end_points(pts, label, fits)
-    keep = (fits.count >= cfg.min_line_points) & (extent >= cfg.min_line_length)
+    core = _fits(cfg, pts.moments(starts + trim, stops - trim), pts.origin)
+    distance = _pair_distances(core.rho, core.theta, core.covariance)
+    starts, stops = _refine_boundaries(cfg, pts, run, starts, stops, core, distance)
+    starts, stops = _trim_ends(cfg, pts, starts, stops, core, trim)
+    keep = stops - starts >= cfg.min_segment_points
+    starts, stops = starts[keep], stops[keep]
+    if starts.size == 0:
+        return LineSet.empty(points)
+    seg_moments = pts.moments(starts, stops)
+    seg_fits = _fits(cfg, seg_moments, pts.origin)
+    group, fits = _fuse(cfg, pts, seg_moments, seg_fits)
+    n_lines = fits.rho.size
+    # Extents: the extreme positions of the points along their segment's and their line's fit
+    # (not the first and last points: a stretch can wrap around the end of the scan).
+    index, member = _members(starts, stops)
+    offsets = np.cumsum(stops - starts) - (stops - starts)
+    t_seg = seg_fits.nx[member] * pts.y[index] - seg_fits.ny[member] * pts.x[index]
+    seg_lo, seg_hi = np.minimum.reduceat(t_seg, offsets), np.maximum.reduceat(t_seg, offsets)
+    owner = group[member]
+    t = fits.nx[owner] * pts.y[index] - fits.ny[owner] * pts.x[index]
+    t_lo = np.full(n_lines, np.inf)
+    t_hi = np.full(n_lines, -np.inf)
+    np.minimum.at(t_lo, owner, t)
+    np.maximum.at(t_hi, owner, t)
+    keep = (fits.count >= cfg.min_line_points) & (t_hi - t_lo >= cfg.min_line_length)
     if not keep.any():
         return LineSet.empty(points)
     renumber = np.where(keep, np.cumsum(keep) - 1, -1)
-    cov, chi2 = _line_covariance(cfg, pts, label, fits)
-    seg_start, seg_end, _ = _end_points(pts, seg_label, seg_fits)
-    theta = fits.theta[keep]
+    label = np.full(m, -1, dtype=np.intp)
+    label[index] = renumber[owner]
+    nx, ny, rho = _exact_fits(pts, label, int(keep.sum()))
+
+    def in_scan_order(lo, hi, first):
+        """The extremes ordered so that the one nearer the first point comes first."""
+        forward = np.abs(first - lo) <= np.abs(first - hi)
+        return np.where(forward, lo, hi), np.where(forward, hi, lo)
+
+    def on_line(nx_, ny_, rho_, t_):
+        return np.stack([nx_ * rho_ - ny_ * t_, ny_ * rho_ + nx_ * t_], axis=-1)
+
+    _, earliest = np.unique(owner, return_index=True)  # each line's first point
+    line_from, line_to = in_scan_order(t_lo[keep], t_hi[keep], t[earliest][keep])
+    seg_from, seg_to = in_scan_order(seg_lo, seg_hi, t_seg[offsets])
+    theta = np.arctan2(ny, nx)
     return LineSet(
-        rho=fits.rho[keep],
+        rho=rho,
         theta=np.where(theta >= math.pi, -math.pi, theta),
-        covariance=cov[keep],
-        start=start[keep],
-        end=end[keep],
+        covariance=fits.covariance[keep],
+        start=on_line(nx, ny, rho, line_from),
+        end=on_line(nx, ny, rho, line_to),
         n_points=fits.count[keep].astype(np.intp),
-        chi2=chi2[keep],
-        segment_start=seg_start,
-        segment_end=seg_end,
+        chi2=fits.chi2[keep],
+        segment_start=on_line(seg_fits.nx, seg_fits.ny, seg_fits.rho, seg_from),
+        segment_end=on_line(seg_fits.nx, seg_fits.ny, seg_fits.rho, seg_to),
         segment_line=renumber[group],
         points=points,
-        point_line=np.where(label >= 0, renumber[np.maximum(label, 0)], -1),
+        point_line=label,
     )
 
 
