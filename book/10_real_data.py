@@ -64,7 +64,7 @@ from ladar_core.matchers import MATCHERS, make_matcher
 from ladar_core.metrics import Relations, read_relations, relation_errors
 from ladar_core.odometry import OdometryConfig, run_odometry
 from ladar_core.plotting import use_book_style
-from ladar_core.results import write_results
+from ladar_core.results import reproduction_row, write_results
 from ladar_core.timestamps import analyse_timestamps
 
 use_book_style()
@@ -859,6 +859,56 @@ if QUICK:
 goals
 
 # %%
+ts, rates = results["timestamps"], results["rates"]
+rate_errors = {k: v["used_relations"]["translation_mean_m"] for k, v in rates.items()}
+best_rate = min(rate_errors, key=rate_errors.get)
+results["reproduction"] = [
+    reproduction_row(
+        "Fig 4.14",
+        "dropped frames seen in the scan time stamps",
+        "9–9.5 Hz on average instead of 10",
+        f"Intel {ts['intel']['effective_rate_hz']:.2f} Hz of {ts['intel']['nominal_rate_hz']:.2f}"
+        f" nominal ({ts['intel']['reversals']} stamps step back); ACES "
+        f"{ts['aces']['effective_rate_hz']:.2f} Hz of {ts['aces']['nominal_rate_hz']:.2f}",
+        "stand-in",
+        "other scanners and loggers: the public logs drop far more scans than the thesis's "
+        "laser, and Intel's stamps arrive in bursts",
+    ),
+    reproduction_row(
+        "Fig 4.19–4.22",
+        "update rate on a real run",
+        "10 Hz best",
+        ", ".join(
+            f"{'every scan' if k == 'all' else k + ' Hz'} {100 * v:.1f} cm"
+            for k, v in rate_errors.items()
+        )
+        + " (Intel, relations ≤ 10 s)",
+        "reproduced" if best_rate == "all" else "differs",
+        "" if best_rate == "all" else "a lower rate scored better on the relations",
+    ),
+    reproduction_row(
+        "Fig 4.19–4.22",
+        "position error after about a minute on a real run",
+        "about 40 cm (total station)",
+        "; ".join(
+            f"{LOGS[n]} {100 * m:.0f} cm ({c} relations of 30 s–5 min)"
+            if c
+            else f"{LOGS[n]}: no relation of 30 s–5 min among the scans used"
+            for n, (m, c) in mid.items()
+        ),
+        "stand-in",
+        "public logs scored by Kümmerle's relations instead of a total station: corridors and "
+        "rooms over minutes, not one run around one room",
+    ),
+    reproduction_row(
+        "Fig 4.27–4.30",
+        "simulated vs experimental trajectory, 2 cm and 4 cm noise estimates",
+        "pages missing from the transcription",
+        "—",
+        "not reproduced",
+        "the thesis's pages with these figures are missing from the text we have",
+    ),
+]
 write_results(RESULTS_DIR, "10_real_data", results)
 
 # %% [markdown]
