@@ -8,7 +8,7 @@ the first pose, from :func:`ladar_core.metrics.run_errors`). :func:`sweep` runs 
 setting (the thesis: 25) on any :class:`concurrent.futures.Executor`, seeded from one root seed,
 with a progress bar and an on-disk cache; :func:`summarize` and :func:`final_errors` give the mean
 and σ over trials along the run and at its end, :func:`heading_failures` the trials whose heading
-jumped by a wrongly picked quarter or half turn.
+error jumped by a wrongly picked quarter or half turn.
 
 The thesis's settings
 ---------------------
@@ -891,13 +891,13 @@ def final_errors(frame: pd.DataFrame, by=()) -> tuple[pd.DataFrame, pd.DataFrame
     return per_trial, pd.DataFrame.from_records(records)
 
 
-def heading_failures(frame: pd.DataFrame, by=(), *, threshold_deg: float = 90.0) -> pd.DataFrame:
-    """Trials whose heading error ever passed a threshold (a half or quarter turn picked).
+def heading_failures(frame: pd.DataFrame, by=(), *, threshold_deg: float = 45.0) -> pd.DataFrame:
+    """Trials whose heading error jumped between two scans (a wrongly picked turn).
 
     The thesis-exact matcher searches every rotation; where a scene looks alike turned by
-    180 deg (a hallway) or 90 deg (a square room) it may pick the wrong turn, and the run's
+    180 deg (a hallway) or 90 deg (a rectangular room) it may pick the wrong turn, and the run's
     heading error jumps by that much and stays. Such trials make the mean and σ over trials
-    meaningless; this counts them.
+    meaningless; this finds them.
 
     Parameters
     ----------
@@ -906,14 +906,15 @@ def heading_failures(frame: pd.DataFrame, by=(), *, threshold_deg: float = 90.0)
     by : str or sequence of str
         Columns that tell settings apart.
     threshold_deg : float
-        A trial fails when ``|eheading|`` (wrapped, degrees) exceeds this at any scan.
+        A trial fails at the first scan whose heading error differs from the previous scan's by
+        more than this (wrapped, degrees).
 
     Returns
     -------
     pandas.DataFrame
         One row per trial: ``by``, ``replicate``, ``seed`` (when the frame has it), ``failed``
         (bool), ``first_time`` (s: the first scan past the threshold; NaN when none) and
-        ``max_heading_deg`` (the largest ``|eheading|``, degrees).
+        ``max_jump_deg`` (the largest change of the heading error between two scans, degrees).
 
     Raises
     ------
@@ -924,17 +925,19 @@ def heading_failures(frame: pd.DataFrame, by=(), *, threshold_deg: float = 90.0)
     if not (isinstance(threshold_deg, numbers.Real) and 0 < threshold_deg < 180):
         raise ValueError(f"Expected threshold_deg in (0, 180) degrees, got {threshold_deg!r}")
     keys = [*by, "replicate", "seed"] if "seed" in frame.columns else [*by, "replicate"]
-    heading = np.degrees(np.abs(wrap_angle(frame["eheading"].to_numpy(dtype=float))))
-    past = heading > threshold_deg
-    work = frame[keys].assign(
-        heading=heading, past=past, past_time=np.where(past, frame["time"], np.inf)
+    ordered = frame.sort_values([*keys, "time"], kind="stable")
+    step = ordered.groupby(keys, sort=False, dropna=False)["eheading"].diff().to_numpy()
+    jump = np.degrees(np.abs(wrap_angle(np.nan_to_num(step))))
+    past = jump > threshold_deg
+    work = ordered[keys].assign(
+        jump=jump, past=past, past_time=np.where(past, ordered["time"], np.inf)
     )
     grouped = work.groupby(keys, sort=True, dropna=False)
     out = pd.DataFrame(
         {
             "failed": grouped["past"].any(),
             "first_time": grouped["past_time"].min().replace(np.inf, np.nan),
-            "max_heading_deg": grouped["heading"].max(),
+            "max_jump_deg": grouped["jump"].max(),
         }
     )
     return out.reset_index()

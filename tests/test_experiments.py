@@ -309,21 +309,24 @@ def test_matchers_without_a_filter_setting_run_in_trials():
     assert frame["epos"].iloc[-1] < 0.02  # 2 s of the loop: measured 4 mm
 
 
-def test_heading_failures_flags_trials_past_the_threshold():
-    frame = synthetic()  # headings reach 2 deg: no failure
+def test_heading_failures_flags_trials_whose_heading_error_jumps():
+    frame = synthetic()  # headings drift to 2 deg in 1 deg steps: no failure
     flags = heading_failures(frame, by="matcher")
     assert flags["failed"].tolist() == [False, False]
     assert flags["first_time"].isna().all()
-    np.testing.assert_allclose(flags["max_heading_deg"], 2.0)
-    # Trial 1 picks a half turn at 30 s (wrapped: -179 deg is a failure too) and keeps it.
+    np.testing.assert_allclose(flags["max_jump_deg"], 1.0)
+    # Trial 1 picks a quarter turn at 30 s and keeps it (reaching 91 deg); trial 0 a half turn
+    # at 60 s, seen wrapped (-179 deg after 1 deg). Rows shuffled: the order is by time.
     turned = frame.copy()
     late = (turned["replicate"] == 1) & (turned["time"] >= 30.0)
-    turned.loc[late, "eheading"] = math.radians(181.0)
-    flags = heading_failures(turned, by=["matcher"])
-    assert flags["failed"].tolist() == [False, True]
-    assert flags["first_time"].iloc[1] == 30.0 and math.isnan(flags["first_time"].iloc[0])
-    assert flags["max_heading_deg"].iloc[1] == pytest.approx(179.0)
-    assert heading_failures(turned, threshold_deg=179.5)["failed"].sum() == 0
+    turned.loc[late, "eheading"] += math.radians(90.0)
+    last = (turned["replicate"] == 0) & (turned["time"] == 60.0)
+    turned.loc[last, "eheading"] = math.radians(-179.0)
+    flags = heading_failures(turned.sample(frac=1.0, random_state=3), by=["matcher"])
+    assert flags["failed"].tolist() == [True, True]
+    assert flags["first_time"].tolist() == [60.0, 30.0]
+    np.testing.assert_allclose(flags["max_jump_deg"], [180.0, 91.0])
+    assert heading_failures(turned, threshold_deg=120.0)["failed"].tolist() == [True, False]
     with pytest.raises(ValueError, match="threshold_deg"):
         heading_failures(turned, threshold_deg=180.0)
     with pytest.raises(ValueError, match="lacks the columns"):
