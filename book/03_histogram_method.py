@@ -56,7 +56,13 @@ from ladar_core.frames import compose, relative, rotation_2d, wrap_angle
 from ladar_core.matchers import HistogramMatcher, ThesisHistogramMatcher, make_matcher
 from ladar_core.matchers.correlation import circular_histogram
 from ladar_core.matchers.thesis import segment_angles
-from ladar_core.plotting import plot_scan, plot_scene, use_book_style
+from ladar_core.plotting import (
+    centred_correlation,
+    plot_scan,
+    plot_scene,
+    plot_thesis_match,
+    use_book_style,
+)
 from ladar_core.results import write_results
 from ladar_core.scene import Scene2D, builtin_scene
 from ladar_core.sensors import get_sensor
@@ -96,14 +102,6 @@ def pose_errors(estimate, truth):
     """Errors (x cm, y cm, heading deg) of an estimated reference_from_current motion."""
     e = np.asarray(estimate, dtype=float) - truth
     return 100 * e[0], 100 * e[1], math.degrees(wrap_angle(e[2]))
-
-
-def centred(curve, bin_width):
-    """A circular correlation curve as a function of shifts in [-n/2, n/2) bins."""
-    n = len(curve)
-    shift = np.arange(n) - n * (np.arange(n) >= n / 2)
-    order = np.argsort(shift)
-    return shift[order] * bin_width, np.asarray(curve)[order]
 
 
 # %% [markdown]
@@ -218,7 +216,7 @@ axes[0].set_xlabel("segment angle (deg)")
 axes[0].set_ylabel("points per 0.1° bin")
 axes[0].set_title("step 1: angle histograms (filter 15)")
 axes[0].legend(loc="lower right", fontsize=8)
-shift, curve = centred(d["rotation_correlation"], angle_bin)
+shift, curve = centred_correlation(d["rotation_correlation"], angle_bin)
 axes[1].plot(shift, curve, color="k", linewidth=0.8)
 axes[1].axvline(math.degrees(r15.pose[2]), color="tab:red", linestyle="--", label="θ found")
 axes[1].set_xlim(-180, 180)
@@ -296,7 +294,7 @@ for row, (label, true_shift) in enumerate(zip("xy", truth_aligned, strict=True))
     ax.set_title(f"step {6 + 2 * row}: {label} histograms")
     ax.legend(loc="lower right", fontsize=8)
     ax = axes[row, 1]
-    shift, curve = centred(d[f"{label}_correlation"], 1.0)
+    shift, curve = centred_correlation(d[f"{label}_correlation"], 1.0)
     ax.plot(shift, curve, color="k", linewidth=0.8)
     ax.axvline(100 * t_aligned[row], color="tab:red", linestyle="--", label="found")
     ax.axvline(100 * true_shift, color="tab:green", linestyle=":", label="truth")
@@ -392,7 +390,9 @@ pair_table.round(2)
 # %%
 fig, ax = plt.subplots(figsize=(8, 4))
 for key, colour in {"thesis_f0": "0.5", "thesis_f15": "tab:blue", "improved": "tab:green"}.items():
-    shift, curve = centred(pair_results[key].diagnostics["rotation_correlation"], angle_bin)
+    shift, curve = centred_correlation(
+        pair_results[key].diagnostics["rotation_correlation"], angle_bin
+    )
     ax.plot(shift, curve / curve.max(), color=colour, linewidth=0.9, label=LABELS[key])
 ax.axvline(math.degrees(truth[2]), color="tab:red", linestyle=":", label="truth −4.1°")
 ax.set_xlim(-14, 6)
@@ -680,7 +680,7 @@ fig, axes = plt.subplots(1, 2, figsize=(12, 4))
 example = pitfall_examples.get(("square", "thesis_f15", "rotation_90k"))
 ax = axes[0]
 if example is not None:
-    shift, curve = centred(example.diagnostics["rotation_correlation"], angle_bin)
+    shift, curve = centred_correlation(example.diagnostics["rotation_correlation"], angle_bin)
     ax.plot(shift, curve, color="k", linewidth=0.8, label="thesis-exact correlation")
     ax.axvline(math.degrees(example.pose[2]), color="tab:red", linestyle="--", label="its pick")
 ax.axvspan(-30, 30, color="tab:green", alpha=0.15, label="improved: ±30° window")
@@ -694,7 +694,7 @@ ax = axes[1]
 if example is not None:
     alias_axis = int(np.argmax(np.abs(example.diagnostics["aligned_translation"])))
     label = "xy"[alias_axis]
-    shift, curve = centred(example.diagnostics[f"{label}_correlation"], 1.0)
+    shift, curve = centred_correlation(example.diagnostics[f"{label}_correlation"], 1.0)
     periodic = np.concatenate([shift - 400, shift, shift + 400])  # the curve repeats every 4 m
     ax.plot(
         periodic,
@@ -839,6 +839,160 @@ timing.round(3)
 # by a factor of about two with the machine and its load; the ratios are steadier. (In an
 # odometry run each scan is prepared once and serves as reference for the next, which saves a
 # little more.)
+#
+# ## An explorer: the real-time display (section 4.2.2)
+#
+# The thesis's MATLAB program showed the histograms and correlations live while the scanner
+# moved. `explore` does the same for this chapter's pair: it puts the second scan at a motion
+# (Δx, Δy along the first scan's body axes, Δψ) from the first pose, simulates it (with the same
+# draw of noise for every motion, so that only the motion changes), matches it with the
+# thesis-exact matcher at a filter setting and with the improved matcher, and draws the two scans
+# in the room beside every histogram and correlation of the thesis-exact match (the improved
+# matcher's correlations in green over them). Here it is drawn once, at the pair's motion. Open
+# the chapter in JupyterLab and the sliders of the cell after it move the second scan and redraw
+# the whole display; the HTML book shows only this first drawing.
+
+# %%
+EXPLORER_DEFAULTS = {"dx_cm": 10.0, "dy_cm": 56.0, "dpsi_deg": -4.1, "filter_setting": 15}
+EXPLORER_NOISE = np.random.SeedSequence([SEED, 8])  # one noise draw for every slider position
+
+
+def explore(dx_cm=10.0, dy_cm=56.0, dpsi_deg=-4.1, filter_setting=15, draw=True):
+    """Scan 2 after a motion from the pair's first pose, matched by both matchers and drawn.
+
+    Returns the true ``reference_from_current`` motion and both estimates (m, m, rad).
+    """
+    motion = np.array([dx_cm / 100.0, dy_cm / 100.0, math.radians(dpsi_deg)])
+    pose = compose(pose_ref, motion)
+    noise = np.random.default_rng(EXPLORER_NOISE)
+    scan = simulate_scan(ant, ld_oem, pose, noise_sigma=NOISE, rng=noise)
+    thesis = ThesisHistogramMatcher(filter_setting=int(filter_setting)).match(scan_ref, scan)
+    improved = pair_matchers["improved"].match(scan_ref, scan)
+    if draw:
+        fig = plt.figure(figsize=(15, 8.5))
+        grid = fig.add_gridspec(3, 3, width_ratios=[1.3, 1.1, 1])
+        ax = fig.add_subplot(grid[:, 0])
+        plot_scene(ant, ax)
+        plot_scan(scan_ref, pose_ref, ax, color="tab:blue", label="scan 1")
+        plot_scan(scan, pose, ax, color="tab:orange", label="scan 2")
+        ax.plot(*pose_ref[:2], "k^", label="pose 1")
+        ax.plot(*pose[:2], "ko", mfc="none", markersize=9, label="pose 2 (true)")
+        ax.set_xlim(-1, 25)
+        ax.set_ylim(-1, 16)
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncols=2, fontsize=8)
+        lines = [
+            f"truth          {100 * motion[0]:6.1f} {100 * motion[1]:6.1f} cm {dpsi_deg:7.2f}°"
+        ]
+        for name, r in ((f"thesis f{int(filter_setting)}", thesis), ("improved", improved)):
+            if r.usable:
+                x, y, psi = r.pose
+                lines.append(
+                    f"{name:<14} {100 * x:6.1f} {100 * y:6.1f} cm {math.degrees(psi):7.2f}°"
+                )
+            else:
+                lines.append(f"{name:<14} unusable: {r.reason}")
+        ax.set_title("\n".join(lines), family="monospace", fontsize=9, loc="left")
+        axes = np.array([[fig.add_subplot(grid[r, c]) for c in (1, 2)] for r in range(3)])
+        plot_thesis_match(thesis, axes, truth=motion, overlay=improved)
+        fig.tight_layout()
+        plt.show()
+    return {
+        "truth": motion,
+        "thesis": thesis.pose,
+        "thesis_usable": thesis.usable,
+        "improved": improved.pose,
+        "improved_usable": improved.usable,
+    }
+
+
+explorer_default = explore(**EXPLORER_DEFAULTS)
+
+# %% [markdown]
+# Read it row by row as the ten steps: the angle histograms and their correlation give the turn
+# (top), the x and y histograms of the scans turned onto the main direction give the two shifts
+# (middle, bottom); in every correlation panel the dashed red line (found) should sit on the dotted
+# green one (truth). Move Δψ past ±30° and the thesis-exact matcher still finds the turn (it
+# searches all rotations) while the improved one, held to ±30° without a prior, cannot; move Δx
+# or Δy past ±1 m and the improved matcher's window loses the shift; turn the filter down to 0
+# and watch the angle histograms flatten and the rotation peak fray. The sliders (JupyterLab or
+# another front end that shows widgets) draw the display below them each time one is moved; a
+# headless run creates them and draws nothing there, since no slider moves.
+
+# %% tags=["remove-output"]
+import ipywidgets as widgets
+from IPython.display import display
+
+controls = {
+    "dx_cm": widgets.FloatSlider(min=-100.0, max=100.0, step=1.0, description="Δx (cm)"),
+    "dy_cm": widgets.FloatSlider(min=-100.0, max=100.0, step=1.0, description="Δy (cm)"),
+    "dpsi_deg": widgets.FloatSlider(min=-60.0, max=60.0, step=0.1, description="Δψ (deg)"),
+    "filter_setting": widgets.IntSlider(min=0, max=20, step=1, description="filter"),
+}
+for key, control in controls.items():
+    control.value = EXPLORER_DEFAULTS[key]
+    control.continuous_update = False
+
+
+figure_area = widgets.Output()
+
+
+def redraw(change):
+    """Draw the display for the sliders' values (called only when a slider moves)."""
+    with figure_area:
+        figure_area.clear_output(wait=True)
+        explore(**{key: control.value for key, control in controls.items()})
+
+
+for control in controls.values():
+    control.observe(redraw, names="value")
+display(widgets.VBox([widgets.HBox(list(controls.values())), figure_area]))
+
+# %% [markdown]
+# The explorer calls the matchers as any other code does; to check its wiring (slider units,
+# the motion's frame, the noise draw), a second motion is matched both through `explore` and
+# directly:
+
+# %%
+moved = {"dx_cm": -30.0, "dy_cm": 20.0, "dpsi_deg": 8.0, "filter_setting": 15}
+explorer_moved = explore(**moved, draw=False)
+motion_moved = np.array([-0.30, 0.20, math.radians(8.0)])
+direct_scan = simulate_scan(
+    ant,
+    ld_oem,
+    compose(pose_ref, motion_moved),
+    noise_sigma=NOISE,
+    rng=np.random.default_rng(EXPLORER_NOISE),
+)
+direct = {
+    "thesis": ThesisHistogramMatcher(filter_setting=15).match(scan_ref, direct_scan).pose,
+    "improved": HistogramMatcher().match(scan_ref, direct_scan).pose,
+}
+results["explorer"] = {
+    "defaults": EXPLORER_DEFAULTS,
+    "default": explorer_default,
+    "moved_settings": moved,
+    "moved": explorer_moved,
+    "moved_direct": direct,
+    "moved_truth": motion_moved,
+}
+explorer_table = pd.DataFrame(
+    {
+        f"{name} ({how})": [
+            100 * pose[0],
+            100 * pose[1],
+            math.degrees(pose[2]),
+        ]
+        for name in ("thesis", "improved")
+        for how, pose in (("explorer", explorer_moved[name]), ("direct", direct[name]))
+    },
+    index=["x (cm)", "y (cm)", "ψ (deg)"],
+)
+explorer_table.insert(0, "truth", [-30.0, 20.0, 8.0])
+explorer_table.round(3)
+
+# %% [markdown]
+# The explorer's estimates are the matchers' own, to the last digit, and both land on the moved
+# truth to about a bin (thesis-exact) or a millimetre (improved).
 #
 # ## Thesis vs ours
 

@@ -6,18 +6,24 @@ chapter asks for it.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from .frames import transform_points
+from .frames import rotation_2d, transform_points, wrap_angle
 from .scan import Scan
 from .scene import Scene2D
 
 __all__ = [
     "BOOK_STYLE",
+    "centred_correlation",
+    "plot_correlation",
     "plot_error_bands",
+    "plot_histogram_pair",
     "plot_range_statistics",
     "plot_scan",
     "plot_scene",
+    "plot_thesis_match",
     "use_book_style",
 ]
 
@@ -151,6 +157,246 @@ def plot_range_statistics(mean, sigma, ax=None, *, label="", color="tab:blue"):
     ax.set_xlabel("measurement index")
     ax.set_ylabel("range (m)")
     return ax
+
+
+def centred_correlation(curve, bin_width: float) -> tuple[np.ndarray, np.ndarray]:
+    """A circular correlation curve as a function of shifts in ``[-n/2, n/2)`` bins.
+
+    Parameters
+    ----------
+    curve : array_like, shape (n,)
+        ``curve[k]`` is the correlation at a shift of ``k`` bins (modulo ``n``), as
+        :func:`ladar_core.matchers.correlation.circular_correlation` returns it.
+    bin_width : float
+        Width of one bin in the unit the shifts are wanted in.
+
+    Returns
+    -------
+    shifts : numpy.ndarray, shape (n,)
+        Increasing, from ``-(n // 2) * bin_width``.
+    values : numpy.ndarray, shape (n,)
+        The curve at those shifts.
+    """
+    curve = np.asarray(curve)
+    n = curve.size
+    shift = np.arange(n) - n * (np.arange(n) >= n / 2)
+    order = np.argsort(shift)
+    return shift[order] * bin_width, curve[order]
+
+
+def plot_histogram_pair(
+    reference,
+    current,
+    bin_width: float,
+    ax=None,
+    *,
+    labels=("scan 1", "scan 2 (drawn downwards)"),
+    colors=("tab:blue", "tab:orange"),
+    xlabel: str = "",
+    ylabel: str = "points per bin",
+):
+    """Two histograms on one axes, the second drawn downwards (the thesis's pairs of panels).
+
+    Parameters
+    ----------
+    reference, current : array_like, shape (n,)
+        Counts per bin; bin ``k`` covers ``[k, k + 1) * bin_width``.
+    bin_width : float
+        In the unit of the x axis.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    ax = _axes(ax)
+    reference, current = np.asarray(reference), np.asarray(current)
+    centres = (np.arange(reference.size) + 0.5) * bin_width
+    ax.plot(centres, reference, color=colors[0], linewidth=0.7, label=labels[0])
+    ax.plot(centres, -current, color=colors[1], linewidth=0.7, label=labels[1])
+    ax.set_xlim(0, reference.size * bin_width)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    return ax
+
+
+def plot_correlation(
+    curve,
+    bin_width: float,
+    ax=None,
+    *,
+    normalise: bool = True,
+    color="k",
+    label=None,
+    linewidth: float = 0.8,
+    xlabel: str = "",
+):
+    """A circular correlation curve against the shift, centred on zero.
+
+    Parameters
+    ----------
+    curve : array_like, shape (n,)
+        Correlation at shifts of ``0 .. n - 1`` bins (modulo ``n``).
+    bin_width : float
+        In the unit of the x axis.
+    normalise : bool
+        Divide by the curve's maximum (to compare curves of different matchers).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    ax = _axes(ax)
+    shifts, values = centred_correlation(curve, bin_width)
+    if normalise:
+        top = values.max()
+        values = values / top if top > 0 else values
+    ax.plot(shifts, values, color=color, linewidth=linewidth, label=label)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("correlation / its maximum" if normalise else "correlation (points²)")
+    return ax
+
+
+def plot_thesis_match(
+    result,
+    axes=None,
+    *,
+    truth=None,
+    distance_bin: float = 0.01,
+    overlay=None,
+    overlay_label: str = "improved",
+    translation_xlim_cm: float = 200.0,
+):
+    """The intermediate results of a thesis-exact match: each histogram pair and its correlation.
+
+    Row 0: the angle histograms and the rotation correlation (steps 1-2, Fig 4.23); rows 1 and 2:
+    the x and y histograms of the scans turned onto the main direction alpha, modulo the window,
+    and their correlations (steps 6-9, Fig 4.24-4.25). Correlations are drawn divided by their
+    maximum; the value found is a dashed red line, the truth (if given) a dotted green one.
+
+    Parameters
+    ----------
+    result : MatchResult
+        From :class:`~ladar_core.matchers.ThesisHistogramMatcher`; a match that failed part way
+        (tied maxima) draws the steps it reached and says which one failed.
+    axes : array of matplotlib.axes.Axes, shape (3, 2), optional
+        By default a new 12 x 9 inch figure.
+    truth : array_like, shape (3,), optional
+        The true ``reference_from_current`` motion (m, m, rad).
+    distance_bin : float
+        The matcher's distance bin, metres (the thesis's 1 cm).
+    overlay : MatchResult, optional
+        A :class:`~ladar_core.matchers.HistogramMatcher` result whose rotation correlation, and
+        (when its main direction is within 5 deg of the thesis-exact one) translation
+        correlations, are drawn over the thesis-exact curves.
+    overlay_label : str
+    translation_xlim_cm : float
+        Half-width of the translation correlation panels, centimetres.
+
+    Returns
+    -------
+    numpy.ndarray of matplotlib.axes.Axes, shape (3, 2)
+    """
+    if axes is None:
+        import matplotlib.pyplot as plt
+
+        _, axes = plt.subplots(3, 2, figsize=(12, 9), width_ratios=[1.2, 1])
+    axes = np.asarray(axes).reshape(3, 2)
+    d = result.diagnostics
+    if "angle_histograms" not in d:
+        raise ValueError(
+            "Expected a thesis-exact match (diagnostics with 'angle_histograms'), got keys "
+            f"{sorted(d)}"
+        )
+    angle_bin = math.degrees(d["angle_bin"])
+    other = overlay.diagnostics if overlay is not None else {}
+    alpha = d.get("alpha")
+    same_axes = (
+        alpha is not None
+        and "alpha" in other
+        and abs(wrap_angle(other["alpha"] - alpha)) < math.radians(5.0)
+    )
+    truth = None if truth is None else np.asarray(truth, dtype=float)
+    truth_aligned = None
+    if truth is not None and alpha is not None:
+        truth_aligned = 100.0 * (rotation_2d(-alpha) @ truth[:2])
+
+    def marks(ax, found, true):
+        if found is not None:
+            ax.axvline(found, color="tab:red", linestyle="--", linewidth=1.0, label="found")
+        if true is not None:
+            ax.axvline(true, color="tab:green", linestyle=":", linewidth=1.5, label="truth")
+        ax.legend(loc="upper right", fontsize=7)
+
+    h1, h2 = d["angle_histograms"]
+    plot_histogram_pair(
+        h1, h2, angle_bin, axes[0, 0], xlabel="segment angle (deg)", ylabel="points per bin"
+    )
+    axes[0, 0].set_title(f"angle histograms ({h1.size} bins of {angle_bin:g}°)")
+    axes[0, 0].legend(loc="lower right", fontsize=7)
+    ax = axes[0, 1]
+    plot_correlation(d["rotation_correlation"], angle_bin, ax, label="thesis-exact")
+    if "rotation_correlation" in other:
+        plot_correlation(
+            other["rotation_correlation"],
+            math.degrees(other["angle_bin"]),
+            ax,
+            color="tab:green",
+            label=overlay_label,
+        )
+    theta = d.get("theta")
+    marks(
+        ax,
+        None if theta is None else math.degrees(theta),
+        None if truth is None else math.degrees(wrap_angle(truth[2])),
+    )
+    ax.set_xlim(-180, 180)
+    ax.set_xlabel("rotation of scan 2 (deg)")
+    ax.set_title(
+        "rotation correlation: "
+        + (f"θ = {math.degrees(theta):.1f}°" if theta is not None else result.reason)
+    )
+    for row, (label, other_label) in enumerate((("x", "u"), ("y", "v")), start=1):
+        ax_h, ax_c = axes[row]
+        for ax in (ax_h, ax_c):
+            ax.set_title("")
+        if f"{label}_histograms" not in d:
+            for ax in (ax_h, ax_c):
+                ax.text(0.5, 0.5, "step not reached", ha="center", transform=ax.transAxes)
+            ax_h.set_title(f"{label} histograms: {result.reason}")
+            continue
+        hr, hc = d[f"{label}_histograms"]
+        plot_histogram_pair(
+            hr,
+            hc,
+            100.0 * distance_bin,
+            ax_h,
+            xlabel=f"{label} of the aligned frame modulo {hr.size * distance_bin:g} m (cm)",
+            ylabel="points per bin",
+        )
+        ax_h.set_title(f"{label} histograms (bins of {100 * distance_bin:g} cm)")
+        ax_h.legend(loc="lower right", fontsize=7)
+        plot_correlation(
+            d[f"{label}_correlation"], 100.0 * distance_bin, ax_c, label="thesis-exact"
+        )
+        if same_axes and f"{other_label}_correlation" in other:
+            curve = other[f"{other_label}_correlation"]
+            plot_correlation(
+                curve,
+                100.0 * hr.size * distance_bin / curve.size,
+                ax_c,
+                color="tab:green",
+                label=overlay_label,
+            )
+        aligned = d.get("aligned_translation")
+        found = None if aligned is None else 100.0 * aligned[row - 1]
+        marks(ax_c, found, None if truth_aligned is None else truth_aligned[row - 1])
+        ax_c.set_xlim(-translation_xlim_cm, translation_xlim_cm)
+        ax_c.set_xlabel(f"shift along {label} (cm)")
+        ax_c.set_title(
+            f"{label} correlation: "
+            + (f"Δ{label} = {found:.0f} cm" if found is not None else result.reason)
+        )
+    return axes
 
 
 _BAND_UNITS = {

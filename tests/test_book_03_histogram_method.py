@@ -144,3 +144,32 @@ def test_timing(results):
     assert ratios["icp_plane"] == pytest.approx(1.0)
     for key in MATCHERS:
         assert ratios[key] == pytest.approx(timing[key] / timing["icp_plane"])
+
+
+@pytest.mark.notebook
+def test_explorer_estimates_are_the_matchers(results):
+    explorer = results["explorer"]
+    assert explorer["defaults"] == {
+        "dx_cm": 10.0,
+        "dy_cm": 56.0,
+        "dpsi_deg": -4.1,
+        "filter_setting": 15,
+    }
+    # At the sliders' defaults the explorer re-creates the chapter's pair motion ...
+    default = explorer["default"]
+    np.testing.assert_allclose(default["truth"], [0.10, 0.56, math.radians(-4.1)], atol=1e-12)
+    assert default["thesis_usable"] and default["improved_usable"]
+    np.testing.assert_allclose(default["improved"][:2], default["truth"][:2], atol=0.01)
+    assert abs(default["improved"][2] - default["truth"][2]) < math.radians(0.1)
+    np.testing.assert_allclose(default["thesis"][:2], default["truth"][:2], atol=0.03)
+    assert abs(default["thesis"][2] - default["truth"][2]) < math.radians(0.35)
+    # ... and a moved slider gives exactly what the matchers give on the same scan, and follows
+    # the motion (slider units: cm and degrees).
+    moved, direct = explorer["moved"], explorer["moved_direct"]
+    np.testing.assert_allclose(moved["truth"], explorer["moved_truth"], atol=1e-12)
+    np.testing.assert_allclose(moved["truth"], [-0.30, 0.20, math.radians(8.0)], atol=1e-12)
+    for matcher in ("thesis", "improved"):
+        assert moved[matcher] == direct[matcher]
+    np.testing.assert_allclose(moved["improved"][:2], moved["truth"][:2], atol=0.01)
+    np.testing.assert_allclose(moved["thesis"][:2], moved["truth"][:2], atol=0.03)
+    assert abs(moved["thesis"][2] - moved["truth"][2]) < math.radians(0.35)
