@@ -8,7 +8,9 @@ the first pose, from :func:`ladar_core.metrics.run_errors`). :func:`sweep` runs 
 setting (the thesis: 25) on any :class:`concurrent.futures.Executor`, seeded from one root seed,
 with a progress bar and an on-disk cache; :func:`summarize` and :func:`final_errors` give the mean
 and σ over trials along the run and at its end, :func:`heading_failures` the trials whose heading
-error jumped by a wrongly picked quarter or half turn.
+error jumped by a wrongly picked quarter or half turn, and :func:`in_navigation_frame` turns the
+errors from the first pose's frame into the navigation frame (the room's axes, as the thesis's
+figures give them).
 
 The thesis's settings
 ---------------------
@@ -95,7 +97,7 @@ import numpy as np
 import pandas as pd
 
 from . import __version__
-from .frames import wrap_angle
+from .frames import compose, wrap_angle
 from .matchers import MATCHERS, make_matcher
 from .metrics import run_errors
 from .odometry import OdometryConfig, run_odometry
@@ -116,6 +118,7 @@ __all__ = [
     "final_errors",
     "grid",
     "heading_failures",
+    "in_navigation_frame",
     "run_trial",
     "summarize",
     "sweep",
@@ -941,3 +944,59 @@ def heading_failures(frame: pd.DataFrame, by=(), *, threshold_deg: float = 45.0)
         }
     )
     return out.reset_index()
+
+
+def in_navigation_frame(frame: pd.DataFrame, start_poses: Mapping) -> pd.DataFrame:
+    """A sweep's errors and paths in the navigation frame instead of the first pose's.
+
+    :func:`run_trial` starts both paths at the first pose and gives the x and y errors along that
+    pose's axes; the thesis's figures give them along the navigation frame's (the room's x and
+    y). Given the true first pose of each trajectory, this turns the errors and places both paths
+    in the room.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        From :func:`sweep` or :func:`run_trial`.
+    start_poses : mapping
+        The frame's ``trajectory`` names to the true pose ``(x, y, heading)`` (m, m, rad) at the
+        first estimated scan.
+
+    Returns
+    -------
+    pandas.DataFrame
+        A copy with ``ex, ey`` turned by each first heading, and ``x_true, y_true,
+        heading_true, x_est, y_est, heading_est`` in the navigation frame; ``epos`` and
+        ``eheading`` do not change.
+
+    Raises
+    ------
+    ValueError
+        On missing columns, a trajectory without a start pose or a start pose that is not three
+        finite numbers.
+    """
+    needed = ["trajectory", "ex", "ey", *(f"{c}_{k}" for k in ("true", "est") for c in "xy")]
+    missing = [c for c in [*needed, "heading_true", "heading_est"] if c not in frame.columns]
+    if missing:
+        raise ValueError(f"frame lacks the columns {missing} (expected a sweep or run_trial frame)")
+    names = frame["trajectory"].unique()
+    absent = [n for n in names if n not in start_poses]
+    if absent:
+        raise ValueError(f"no start pose for the trajectories {absent}")
+    poses = np.empty((len(names), 3))
+    for i, name in enumerate(names):
+        pose = np.asarray(start_poses[name], dtype=float)
+        if pose.shape != (3,) or not np.all(np.isfinite(pose)):
+            raise ValueError(f"Expected a start pose (x, y, heading) for {name!r}, got {pose!r}")
+        poses[i] = pose
+    index = frame["trajectory"].map({name: i for i, name in enumerate(names)})
+    start = poses[index.to_numpy(dtype=int)]
+    c, s = np.cos(start[:, 2]), np.sin(start[:, 2])
+    ex, ey = frame["ex"].to_numpy(dtype=float), frame["ey"].to_numpy(dtype=float)
+    columns = {"ex": c * ex - s * ey, "ey": s * ex + c * ey}
+    for kind in ("true", "est"):
+        anchored = frame[[f"x_{kind}", f"y_{kind}", f"heading_{kind}"]].to_numpy(dtype=float)
+        placed = compose(start, anchored)
+        columns.update({f"x_{kind}": placed[:, 0], f"y_{kind}": placed[:, 1]})
+        columns[f"heading_{kind}"] = placed[:, 2]
+    return frame.assign(**columns)

@@ -17,6 +17,7 @@ from ladar_core.experiments import (
     final_errors,
     grid,
     heading_failures,
+    in_navigation_frame,
     run_trial,
     summarize,
     sweep,
@@ -331,3 +332,29 @@ def test_heading_failures_flags_trials_whose_heading_error_jumps():
         heading_failures(turned, threshold_deg=180.0)
     with pytest.raises(ValueError, match="lacks the columns"):
         heading_failures(turned.drop(columns="eheading"))
+
+
+def test_in_navigation_frame_turns_errors_and_places_paths_in_the_room():
+    trial = Trial(trajectory="ant-loop", duration=2.0, noise=0.0, filter_setting=10)
+    frame = run_trial(trial)
+    loop = builtin_trajectory("ant-loop")
+    start = loop.interpolate(loop.start)
+    placed = in_navigation_frame(frame, {"ant-loop": start})
+    truth = loop.interpolate(loop.start + frame["time"].to_numpy())
+    np.testing.assert_allclose(placed[["x_true", "y_true"]], truth[:, :2], atol=1e-9)
+    np.testing.assert_allclose(np.cos(placed["heading_true"] - truth[:, 2]), 1.0, atol=1e-12)
+    # The error is estimate minus truth along the room's axes; its size and the heading stay.
+    np.testing.assert_allclose(placed["ex"], placed["x_est"] - placed["x_true"], atol=1e-12)
+    np.testing.assert_allclose(placed["ey"], placed["y_est"] - placed["y_true"], atol=1e-12)
+    np.testing.assert_allclose(np.hypot(placed["ex"], placed["ey"]), frame["epos"], atol=1e-12)
+    pd.testing.assert_series_equal(placed["eheading"], frame["eheading"])
+    # A quarter turn: the first pose's x axis is the room's y axis.
+    one = frame.iloc[:2].assign(ex=[0.0, 0.3], ey=[0.0, -0.1])
+    turned = in_navigation_frame(one, {"ant-loop": [5.0, 6.0, math.pi / 2]})
+    np.testing.assert_allclose(turned[["ex", "ey"]].iloc[1], [0.1, 0.3], atol=1e-12)
+    with pytest.raises(ValueError, match="no start pose"):
+        in_navigation_frame(frame, {"profile1": start})
+    with pytest.raises(ValueError, match="start pose"):
+        in_navigation_frame(frame, {"ant-loop": [1.0, math.nan, 0.0]})
+    with pytest.raises(ValueError, match="lacks the columns"):
+        in_navigation_frame(frame.drop(columns="x_est"), {"ant-loop": start})
