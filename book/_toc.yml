@@ -6,6 +6,9 @@ parts:
       - file: 01_scanner_simulation
       - file: 02_frames_and_flight
       - file: 03_histogram_method
+  - caption: "Chapter 3 — line extraction"
+    chapters:
+      - file: 09_line_extraction
   - caption: "Chapter 4 — real data"
     chapters:
       - file: 10_real_data

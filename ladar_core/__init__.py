@@ -12,8 +12,9 @@ them:
 * preparing scans: :mod:`~ladar_core.filters` (the thesis's smoothing),
   :mod:`~ladar_core.attitude` (levelling tilted scans), :mod:`~ladar_core.deskew` (in-scan
   motion);
-* estimation: :mod:`~ladar_core.matchers` (thesis-exact and improved histogram correlation,
-  Open3D ICP), :mod:`~ladar_core.odometry`;
+* estimation: :mod:`~ladar_core.lines` (line extraction), :mod:`~ladar_core.matchers`
+  (thesis-exact and improved histogram correlation, Open3D ICP, paired lines),
+  :mod:`~ladar_core.odometry`;
 * files and data: :mod:`~ladar_core.io`, :mod:`~ladar_core.datasets`;
 * analysis: :mod:`~ladar_core.metrics`, :mod:`~ladar_core.experiments` (Monte Carlo sweeps),
   :mod:`~ladar_core.noise`, :mod:`~ladar_core.results`, :mod:`~ladar_core.plotting`.

@@ -46,6 +46,7 @@ __all__ = [
     "chi2_quantile",
     "extract_lines",
     "hough_votes",
+    "window_fidelity",
 ]
 
 TWO_PI = 2.0 * math.pi
@@ -417,12 +418,59 @@ def _point_ratios(cfg, pts: _Points, index, group, fits: _Fits) -> np.ndarray:
     return residual * residual / (cfg.range_sigma**2 * across * across + cfg.min_sigma**2)
 
 
+def _window_chi2(cfg: LineConfig, pts: _Points) -> np.ndarray:
+    """Chi-square of the fit in every window (by first point), shape (m - window + 1,)."""
+    w, m = cfg.window, len(pts)
+    return _fits(cfg, pts.prefix[:, w:] - pts.prefix[:, : m - w + 1], pts.origin, False).chi2
+
+
 def _windows(cfg: LineConfig, pts: _Points, run: np.ndarray) -> np.ndarray:
     """Mask of the windows (by first point, shape (m - window + 1,)) that lie on a line."""
     w, m = cfg.window, len(pts)
-    fits = _fits(cfg, pts.prefix[:, w:] - pts.prefix[:, : m - w + 1], pts.origin, False)
     same_run = run[w - 1 :] == run[: m - w + 1]
-    return same_run & (fits.chi2 <= float(chi2_quantile(cfg.fidelity_level, w - 2)))
+    return same_run & (_window_chi2(cfg, pts) <= float(chi2_quantile(cfg.fidelity_level, w - 2)))
+
+
+def window_fidelity(scan: Scan, config: LineConfig | None = None):
+    """The model fidelity of every window of the scan's valid points (step 3 of the module
+    docstring), for plotting.
+
+    Parameters
+    ----------
+    scan : Scan
+    config : LineConfig, optional
+
+    Returns
+    -------
+    chi2 : numpy.ndarray, shape (m - window + 1,)
+        Chi-square of each window's fit (about ``window - 2`` on a wall with the modelled noise).
+    middle : numpy.ndarray, shape (m - window + 1,)
+        Index among the valid points of each window's middle point.
+    threshold : float
+        The ``fidelity_level`` quantile a window's chi-square must stay below.
+
+    Raises
+    ------
+    ValueError
+        If ``scan`` is not a Scan or has fewer valid points than a window.
+    """
+    if not isinstance(scan, Scan):
+        raise ValueError(f"Expected a Scan, got {type(scan).__name__}")
+    cfg = config or LineConfig()
+    if scan.n_valid < cfg.window:
+        raise ValueError(f"Expected at least {cfg.window} valid returns, got {scan.n_valid}")
+    pts = _Points.of(*_valid_points(scan))
+    chi2 = _window_chi2(cfg, pts)
+    middle = np.arange(chi2.size) + cfg.window // 2
+    return chi2, middle, float(chi2_quantile(cfg.fidelity_level, cfg.window - 2))
+
+
+def _valid_points(scan: Scan):
+    """``x, y, ux, uy`` of the valid returns: the points and their beams' unit vectors."""
+    valid = scan.valid
+    angles, ranges = scan.angles[valid], scan.ranges[valid]
+    ux, uy = np.cos(angles), np.sin(angles)
+    return ranges * ux, ranges * uy, ux, uy
 
 
 def _true_runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -699,10 +747,7 @@ def extract_lines(scan: Scan, config: LineConfig | None = None) -> LineSet:
     if not isinstance(scan, Scan):
         raise ValueError(f"Expected a Scan, got {type(scan).__name__}")
     cfg = config or LineConfig()
-    valid = scan.valid
-    angles, ranges = scan.angles[valid], scan.ranges[valid]
-    ux, uy = np.cos(angles), np.sin(angles)
-    x, y = ranges * ux, ranges * uy
+    x, y, ux, uy = _valid_points(scan)
     points = np.column_stack([x, y])
     m = x.size
     if m < max(cfg.window, cfg.min_segment_points):
@@ -710,6 +755,7 @@ def extract_lines(scan: Scan, config: LineConfig | None = None) -> LineSet:
     # Imported here: the line matcher imports this module, and the matchers package it.
     from .matchers.features import split_runs
 
+    angles = scan.angles[scan.valid]
     run = split_runs(points, angles, gap_factor=cfg.gap_factor, min_gap=cfg.min_gap)
     pts = _Points.of(x, y, ux, uy)
     first, last = _true_runs(_windows(cfg, pts, run))
