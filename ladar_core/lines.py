@@ -7,17 +7,24 @@ how they are done here:
 1. The scan is cut where consecutive points jump apart (a range gap, an occlusion, a grazing
    surface: :func:`~ladar_core.matchers.features.split_runs`).
 2. A **sliding window** of ``window`` points moves along each stretch; a total-least-squares line
-   is fitted in every window at once from cumulative sums of the point moments.
+   is fitted in every window at once. Every fit here, of a window, a segment or a line, comes
+   from moments of the points (sums of ``1, x, y, x^2, x y, y^2``, and of the same weighted by
+   the beams' directions for the noise model), and the moments of any run of consecutive points
+   from one cumulative sum over the scan: no fit loops over points.
 3. The **model fidelity** of a window is the chi-square of its fit: the sum of squared
    perpendicular residuals over the variance the range noise gives them. A window whose fidelity
    is below the ``fidelity_level`` quantile of chi-square with ``window - 2`` degrees of freedom
    lies on a line.
-4. Consecutive line windows form a **segment**. A segment is checked as a whole by the same test
-   (short windows cannot see a blunt corner through the noise): one that fails is split at its
-   point farthest from the chord between its end points, until every segment passes.
-5. **Collinear segments are fused** (agglomeratively, closest pair first) while the difference of
-   their ``(rho, theta)`` passes a chi-square test at the significance level ``fusion_alpha``;
-   the points of a fused group are fitted again as one line.
+4. Consecutive line windows form a **segment**. A segment is checked as a whole, by its
+   chi-square and by its worst point (short windows cannot see a blunt corner through the
+   noise): one that fails is split at its point farthest from the chord between its end
+   points, until every segment passes. The boundary between neighbouring segments of different
+   walls is moved to where the two fits explain the points best, and end points that do not fit
+   the rest of their segment are cut off, so that no point of one wall tilts another's line.
+5. **Collinear segments are fused** when their ``(rho, theta)`` differ by less than the
+   chi-square quantile at the significance level ``fusion_alpha`` (or the points of the shorter
+   fit the longer's line at that level); a fused group whose common fit fails the fidelity test
+   is fused again pair by pair. The points of each group are fitted again as one line.
 
 Lines are in the Hough normal form of eq 3.8, ``x cos(theta) + y sin(theta) = rho`` in the
 sensor frame, with ``rho >= 0`` and ``theta`` in ``[-pi, pi)``; each comes with its end points,

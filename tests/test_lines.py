@@ -7,7 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from ladar_core.lines import LineConfig, LineSet, chi2_quantile, extract_lines, hough_votes
+from ladar_core.lines import (
+    LineConfig,
+    LineSet,
+    chi2_quantile,
+    extract_lines,
+    hough_votes,
+    window_fidelity,
+)
 from ladar_core.scan import Scan
 from ladar_core.scene import Scene2D, builtin_scene
 from ladar_core.sensors import get_sensor
@@ -265,3 +272,22 @@ def test_hough_votes_peak_at_the_walls():
         assert near.max() > 50  # a wall's points all vote there
     with pytest.raises(ValueError, match="shape"):
         hough_votes(np.ones(5))
+
+
+def test_window_fidelity_is_chi_square_on_walls_and_large_at_corners():
+    rng = np.random.default_rng(12)
+    scan = simulate_scan(BOX, LD_OEM, BOX_POSE, noise_sigma=0.02, rng=rng)
+    chi2, middle, threshold = window_fidelity(scan)
+    window = LineConfig().window
+    assert chi2.shape == middle.shape == (scan.n_valid - window + 1,)
+    assert threshold == pytest.approx(chi2_quantile(0.99, window - 2))
+    # On the walls the fidelity is chi-square with window - 2 degrees of freedom (its median is
+    # about 4.35 for 5); at each of the four corners it rises well above the threshold.
+    assert 3.5 < np.median(chi2) < 5.5
+    corner_angles = np.arctan2(*(np.array([[0, 0], [8, 0], [8, 6], [0, 6]]) - BOX_POSE[:2]).T[::-1])
+    beams = scan.angles[scan.valid][middle]
+    for angle in np.mod(corner_angles - BOX_POSE[2], 2 * math.pi):
+        near = np.abs(np.mod(beams - angle + math.pi, 2 * math.pi) - math.pi) < math.radians(1.0)
+        assert chi2[near].max() > 2 * threshold
+    with pytest.raises(ValueError, match="valid returns"):
+        window_fidelity(Scan(np.full(720, np.nan), LD_OEM.beam_angles()))
