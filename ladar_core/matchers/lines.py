@@ -190,7 +190,13 @@ class LineMatcher(Matcher):
             cfg, ref, cur, pairs, psi, prior_pose[:2], translation_window
         )
         pose = np.array([translation[0], translation[1], psi])
-        solved = _refine(cfg, ref, cur, pairs, pose, prior_pose)
+        try:
+            solved = _refine(cfg, ref, cur, pairs, pose, prior_pose)
+        except np.linalg.LinAlgError as exc:  # paired lines that fix nothing at all
+            return dataclasses.replace(
+                MatchResult.failure(f"the paired lines give singular normal equations ({exc})"),
+                diagnostics=diagnostics,
+            )
         diagnostics.update(solved["diagnostics"])
         if solved["failure"]:
             return dataclasses.replace(
