@@ -341,11 +341,6 @@ class _Fits:
     def theta(self) -> np.ndarray:
         return np.arctan2(self.ny, self.nx)
 
-    @property
-    def t_c(self) -> np.ndarray:
-        """Position of the centroid along the line (direction (-ny, nx)) from the foot."""
-        return self.nx * self.cy - self.ny * self.cx
-
 
 def _variance_sum(cfg, moments, nx, ny):
     """Sum of the modelled variance across a line of normal ``(nx, ny)`` over each group: the
