@@ -151,6 +151,9 @@ def check_fields(config, names, *, low=0.0, high=math.inf, strict=False, integer
             raise ValueError(f"Expected {name} to be {kind} in {bounds}, got {value!r}")
 
 
+_DEFAULT = LineConfig()
+
+
 def chi2_quantile(level: float, dof) -> np.ndarray:
     """Quantile of chi-square with ``dof`` degrees of freedom.
 
@@ -180,6 +183,14 @@ _TABLE_DOF = 4096
 def _chi2_table(level: float) -> np.ndarray:
     """Quantiles for 1 to ``_TABLE_DOF`` degrees of freedom (the iterative inverse is slow)."""
     return chdtri(np.arange(1.0, _TABLE_DOF + 1.0), 1.0 - level)
+
+
+def _quantiles(level: float, dof: np.ndarray) -> np.ndarray:
+    """:func:`chi2_quantile` for whole, positive degrees of freedom, by table look-up."""
+    table = _chi2_table(float(level))
+    if dof.size and dof.max() > _TABLE_DOF:
+        return chdtri(dof, 1.0 - level)
+    return table[dof.astype(np.intp) - 1]
 
 
 def _outlier_limit(level: float, count) -> np.ndarray:
@@ -408,7 +419,7 @@ def _fits(cfg: LineConfig, moments: np.ndarray, origin, covariance: bool = True)
 
 def _passes(cfg, fits: _Fits) -> np.ndarray:
     """The fidelity test: chi-square of each fit below the ``fidelity_level`` quantile."""
-    return fits.chi2 <= chi2_quantile(cfg.fidelity_level, np.maximum(fits.count - 2, 1))
+    return fits.chi2 <= _quantiles(cfg.fidelity_level, np.maximum(fits.count - 2, 1))
 
 
 def _point_ratios(cfg, pts: _Points, index, group, fits: _Fits) -> np.ndarray:
@@ -430,7 +441,7 @@ def _windows(cfg: LineConfig, pts: _Points, run: np.ndarray) -> np.ndarray:
     """Mask of the windows (by first point, shape (m - window + 1,)) that lie on a line."""
     w, m = cfg.window, len(pts)
     same_run = run[w - 1 :] == run[: m - w + 1]
-    return same_run & (_window_chi2(cfg, pts) <= float(chi2_quantile(cfg.fidelity_level, w - 2)))
+    return same_run & (_window_chi2(cfg, pts) <= _chi2_table(float(cfg.fidelity_level))[w - 3])
 
 
 def window_fidelity(scan: Scan, config: LineConfig | None = None):
@@ -458,7 +469,7 @@ def window_fidelity(scan: Scan, config: LineConfig | None = None):
     """
     if not isinstance(scan, Scan):
         raise ValueError(f"Expected a Scan, got {type(scan).__name__}")
-    cfg = config or LineConfig()
+    cfg = _DEFAULT if config is None else config
     if scan.n_valid < cfg.window:
         raise ValueError(f"Expected at least {cfg.window} valid returns, got {scan.n_valid}")
     pts = _Points.of(*_valid_points(scan))
@@ -586,7 +597,7 @@ def _trim_ends(cfg, pts: _Points, starts, stops, core: _Fits, trim):
     if end == 0:
         return starts, stops
     scale = np.maximum(core.chi2 / np.maximum(core.count - 2.0, 1.0), 1e-8)
-    limit = float(chi2_quantile(cfg.fidelity_level, 1)) * scale
+    limit = _chi2_table(float(cfg.fidelity_level))[0] * scale
     step = np.arange(end)
     group = np.repeat(np.arange(starts.size), end)
     cut = []
@@ -670,7 +681,7 @@ def _fuse(cfg, pts: _Points, moments, fits: _Fits):
     distance = _pair_distances(fits.rho, fits.theta, fits.covariance)
     chi2 = _points_fit_lines(cfg, moments, pts.origin, fits)
     longer = fits.count[None, :] >= fits.count[:, None]
-    fits_line = longer & (chi2 <= chi2_quantile(1.0 - cfg.fusion_alpha, fits.count)[:, None])
+    fits_line = longer & (chi2 <= _quantiles(1.0 - cfg.fusion_alpha, fits.count)[:, None])
     group = _components((distance <= limit) | fits_line | fits_line.T)
     n_groups = int(group.max()) + 1
     if n_groups == s:
@@ -748,7 +759,7 @@ def extract_lines(scan: Scan, config: LineConfig | None = None) -> LineSet:
     """
     if not isinstance(scan, Scan):
         raise ValueError(f"Expected a Scan, got {type(scan).__name__}")
-    cfg = config or LineConfig()
+    cfg = _DEFAULT if config is None else config
     x, y, ux, uy = _valid_points(scan)
     points = np.column_stack([x, y])
     m = x.size
