@@ -212,13 +212,13 @@ print(
 )
 
 # %% [markdown]
-# Look at the bright spots: each sits under a circle, at the (ρ, θ) of a wall. The four walls
-# around the vehicle are near (2–4 m) and bright; the far east walls of the room and the hallway
-# (17.5 m and 20.5 m) are faint, because at that range the 0.5° beams land 15 cm apart and few
-# points fall on them. Walls parallel to each other share θ or differ by 180°; the sinusoid of
-# a single point runs through all of them. A Hough transform finds lines by looking for such
-# maxima; the CAS method, and ours, instead fits lines to runs of consecutive points, and the
-# Hough form is only how the result is written.
+# Look at the bright spots: each sits under a circle, at the (ρ, θ) of a wall. The four walls around
+# the vehicle are near (2–4 m) and bright; the far east walls of the room and the hallway (17.5 m
+# and 20.5 m) are faint, because at that range the 0.5° beams land 15 cm apart and few points fall
+# on them. Walls parallel to each other share θ or differ by 180° (the room's north wall and the
+# office's north wall, lines 1 and 5). A Hough transform finds lines by looking for such maxima; the
+# CAS method, and ours, instead fits lines to runs of consecutive points, and the Hough form is only
+# how the result is written.
 #
 # ## The steps on one scan
 #
@@ -271,9 +271,9 @@ print(
 # %% [markdown]
 # On a wall the fidelity scatters about its expected value of 5 (the degrees of freedom); it
 # rises by orders of magnitude where a window spans a corner or a jump between walls, and those
-# windows break the scan into segments. The ticks show which points ended up on which line: the
-# walls cut by the seam of the scan (0° and 360°) and the wall seen on both sides of the office's
-# corner come out as one line each.
+# windows break the scan into segments. The ticks show which points ended up on which line:
+# walls interrupted by the seam of the scan (0° and 360°) or hidden in part behind a corner of
+# the office come out as one line each.
 #
 # ## The lines of a simulated scan (Fig 3.15)
 #
@@ -316,10 +316,10 @@ results["fig3_15"] = {
 table_315.round(3)
 
 # %% [markdown]
-# Every line lies on a wall of the room (the table names it): the errors are a few millimetres
-# and hundredths of a degree, of the size of the σ beside them. The long walls near the scanner
-# are known to a millimetre and 0.01°; the far walls, with few points at 15 cm spacing, to about
-# a centimetre and a few tenths of a degree. Segments of one wall interrupted by an occlusion, a
+# Every line lies on a wall of the room (the table names it), one line per wall, with errors of
+# the size of the σ beside them. The long walls near the scanner are known to a millimetre and
+# 0.01°; the far walls, with few points at 15 cm spacing, to a centimetre or two and up to a
+# degree. Segments of one wall interrupted by an occlusion, a
 # door or the seam of the scan are fused into one line (the "segments" column), as the thesis's
 # "top wall [...] fits a single line to 3 line segments".
 #
@@ -712,14 +712,15 @@ print(f"{n_pairs} random pairs, 2 cm noise, no prior")
 accuracy.round(3)
 
 # %% [markdown]
-# In this room of long flat walls the line matcher is as accurate as the improved histogram
-# matcher and ICP — about 2 mm and 0.01° — and several times better than the thesis-exact
-# matcher's 1 cm and 0.1° bins. Lines average the noise of hundreds of points into two numbers
-# each, with a known covariance; that is what makes them accurate, and also what limits them:
-# they need walls. In clutter (the Intel log) many scans have only two or three lines, in a
-# corner or a hallway the lines may not fix both directions of the translation — which the
-# matcher then flags as degenerate, as the histogram matcher does — and round or irregular
-# objects give no lines at all. Its time per pair is of the order of ICP's.
+# In this room of long flat walls the line matcher is as accurate as the improved histogram matcher
+# and ICP — about 2 mm and 0.01° — and three times better in translation, ten in rotation, than the
+# thesis-exact matcher with its 1 cm and 0.1° bins. Lines average the noise of hundreds of points
+# into two numbers each, with a known covariance; that is what makes them accurate, and also what
+# limits them: they need walls. In clutter (the Intel log) many scans have only two or three lines,
+# in a corner or a hallway the lines may not fix both directions of the translation — which the
+# matcher then flags as degenerate, as the histogram matcher does — and round or irregular objects
+# give no lines at all. Its time per pair, two extractions and the pairing, is about twice ICP's
+# here.
 #
 # ## Thesis vs ours
 
