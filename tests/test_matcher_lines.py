@@ -311,3 +311,15 @@ def test_cli_odometry_with_lines(tmp_path):
     )
     assert bad.returncode == 2
     assert "no setting filter_setting" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_scans_of_different_scanners_match():
+    """Lines do not care about beam geometry: a 360 deg scan against a 180 deg one."""
+    start = np.array([3.0, 5.0, 0.2])
+    end = np.array([3.05, 5.0, 0.2])
+    wide = simulate_scan(ANT, EXACT, start, noise_sigma=0.0)
+    lms = get_sensor("lms-200").replace(range_resolution=0.0)
+    narrow = simulate_scan(ANT, lms, end, noise_sigma=0.0)
+    result = make_matcher("lines").match(wide, narrow)
+    assert result.usable, result.reason
+    np.testing.assert_allclose(errors(result, relative(start, end)), 0.0, atol=1e-8)
