@@ -377,3 +377,23 @@ def test_evaluate_relations_with_bad_rows_strict_and_lenient(tmp_path):
     report = json.loads(lenient.stdout)
     assert report["all"]["relations"] == 2 and report["all"]["missing"] == 0
     assert report["all"]["translation_mean_m"] == pytest.approx(0.25, abs=1e-6)
+
+
+@pytest.mark.parametrize(
+    ("method", "extra", "message"),
+    [
+        ("icp", ["--filter", "5"], "matcher 'icp' has no setting 'filter_setting'"),
+        ("histogram", ["--filter", "-3"], "filter_setting of 0 or more"),
+        ("nonsense", [], "invalid choice"),
+    ],
+)
+def test_odometry_with_a_setting_its_matcher_does_not_take_exits_2(
+    tmp_path, method, extra, message
+):
+    log = tmp_path / "in.clf"
+    assert _simulate("--scene", "ant", "--trajectory", "ant-hover", "--rate", "2", "-o", log) == 0
+    result = _ladar("odometry", log, "-o", tmp_path / "out.tum", "--method", method, *extra)
+    assert result.returncode == 2
+    assert message in result.stderr
+    assert "Traceback" not in result.stderr
+    assert not (tmp_path / "out.tum").exists()
