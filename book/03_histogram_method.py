@@ -63,7 +63,7 @@ from ladar_core.plotting import (
     plot_thesis_match,
     use_book_style,
 )
-from ladar_core.results import write_results
+from ladar_core.results import reproduction_row, write_results
 from ladar_core.scene import Scene2D, builtin_scene
 from ladar_core.sensors import get_sensor
 from ladar_core.simulate import simulate_scan
@@ -1051,6 +1051,60 @@ comparison = pd.DataFrame(
 comparison
 
 # %%
+thesis_deg = math.degrees(r15.pose[2])
+results["reproduction"] = [
+    reproduction_row(
+        "Fig 3.8",
+        "the angle of the segment between consecutive points",
+        "drawn; needs the filter",
+        f"spread {results['fig3_8']['segment_angle_sigma_deg']:.0f}° on a wall "
+        f"{results['fig3_8']['wall_distance_m']:.0f} m away at 2 cm noise",
+        "reproduced",
+    ),
+    reproduction_row(
+        "Fig 3.9",
+        "one matched pair: θ, Δx, Δy",
+        "−4.1°, 10 cm, 56 cm",
+        f"thesis-exact {thesis_deg:.1f}°, error {m15['error_translation_cm']:.1f} cm; "
+        f"improved error {mimp['error_translation_cm']:.2f} cm",
+        "stand-in",
+        "two simulated scans in our layout moved by the thesis's estimate, so that the estimate "
+        "can be scored",
+    ),
+    reproduction_row(
+        "Fig 3.12–3.13",
+        "max angle-histogram bin of 720 points (3600 bins), no filter / filter 15",
+        "3 / 15–20",
+        f"{p2['0']['mean']:.1f} / {p2['15']['mean']:.1f} at 2 cm noise, "
+        f"{p09['15']['mean']:.1f} at 0.91 cm",
+        "reproduced" if p2["0"]["max"] <= 5 and p09["15"]["mean"] >= 12 else "differs",
+        "the thesis's real scans lie between our two simulated noise levels",
+    ),
+    reproduction_row(
+        "Fig 3.12–3.13",
+        "the filter near isolated objects and corners",
+        "skews walls toward objects, worst at corners",
+        f"filtered points up to {corner_off['filtered'].max():.0f} cm off any surface",
+        "reproduced",
+    ),
+    reproduction_row(
+        "sec 3.3",
+        "the ten steps: 0.1° bins, 90° fold, 1 cm bins, 4 m window",
+        "as written",
+        f"ThesisHistogramMatcher; pair within {m15['error_translation_cm']:.1f} cm and "
+        f"{abs(m15['error_heading_deg']):.2f}° of the truth",
+        "reproduced",
+    ),
+    reproduction_row(
+        "sec 4.2.2",
+        "real-time matching",
+        "MATLAB did not reach 10 Hz (> 100 ms per update)",
+        f"{results['timing_ms']['thesis_f15']:.2f} ms per pair thesis-exact, "
+        f"{results['timing_ms']['improved']:.2f} ms improved",
+        "differs",
+        "NumPy on one core against MATLAB with a live display: over 100 times faster",
+    ),
+]
 write_results(RESULTS_DIR, "03_histogram_method", results)
 
 # %% [markdown]
