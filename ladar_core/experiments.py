@@ -10,7 +10,8 @@ with a progress bar and an on-disk cache; :func:`summarize` and :func:`final_err
 and σ over trials along the run and at its end, :func:`heading_failures` the trials whose heading
 error jumped by a wrongly picked quarter or half turn, and :func:`in_navigation_frame` turns the
 errors from the first pose's frame into the navigation frame (the room's axes, as the thesis's
-figures give them).
+figures give them). :func:`sweeps` runs several sweeps with their own trial counts side by side
+on one executor.
 
 The thesis's settings
 ---------------------
@@ -122,6 +123,7 @@ __all__ = [
     "run_trial",
     "summarize",
     "sweep",
+    "sweeps",
     "trial_seeds",
 ]
 
@@ -794,6 +796,81 @@ def sweep(
         "cached": cached,
         "seconds": time.perf_counter() - start,
     }
+    return out
+
+
+def sweeps(
+    groups,
+    *,
+    root_seed: int,
+    executor: concurrent.futures.Executor | None = None,
+    progress: bool = True,
+    cache_dir=None,
+    common_seeds: bool = False,
+) -> pd.DataFrame:
+    """Several sweeps, each with its own number of trials, run side by side on one executor.
+
+    A chapter often runs the thesis-exact matcher 25 times per setting, a costlier matcher fewer
+    times, and noise-free settings once. One :func:`sweep` after the other leaves workers idle at
+    the end of each; here every group's trials are handed to the executor at once (each group's
+    :func:`sweep` runs in a thread of this process and submits to the shared executor). Each
+    group's numbers are those :func:`sweep` gives it alone.
+
+    Parameters
+    ----------
+    groups : sequence of (trials, trials_per_setting)
+        The settings of each group (as :func:`sweep` takes them) and its count of trials.
+    root_seed, executor, progress, cache_dir, common_seeds
+        As :func:`sweep`; with ``executor=None`` the groups run one after the other.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The groups' frames in the given order. ``frame.attrs`` holds the sums of ``trials``,
+        ``computed`` and ``cached`` and the wall time ``seconds`` of the whole.
+
+    Raises
+    ------
+    ValueError
+        On an empty list of groups, a group that is not a (trials, count) pair, or anything
+        :func:`sweep` refuses (before any trial runs).
+    """
+    start = time.perf_counter()
+    groups = list(groups)
+    if not groups:
+        raise ValueError("Expected at least one (trials, trials_per_setting) group, got none")
+    for group in groups:
+        pair = isinstance(group, tuple | list) and len(group) == 2
+        if not (pair and isinstance(group[1], numbers.Integral)):
+            raise ValueError(f"Expected (trials, trials_per_setting) pairs, got {group!r}")
+    checked = [(_as_trials(trials), n) for trials, n in groups]
+    kwargs = {
+        "root_seed": root_seed,
+        "executor": executor,
+        "progress": progress,
+        "cache_dir": cache_dir,
+        "common_seeds": common_seeds,
+    }
+    for settings, n in checked:  # refuse bad counts, seeds or root seeds before any work
+        if not isinstance(n, numbers.Integral) or n < 1:
+            raise ValueError(f"Expected trials_per_setting >= 1, got {n!r}")
+        trial_seeds(settings[0].setting, 1, root_seed, common_seeds=common_seeds)
+        if any(s.seed is not None for s in settings):
+            raise ValueError("sweeps() derives the seeds from root_seed: give settings without one")
+    if executor is None:
+        parts = [sweep(settings, trials_per_setting=n, **kwargs) for settings, n in checked]
+    else:
+        with concurrent.futures.ThreadPoolExecutor(len(checked)) as launcher:
+            jobs = [
+                launcher.submit(sweep, settings, trials_per_setting=n, **kwargs)
+                for settings, n in checked
+            ]
+            parts = [job.result() for job in jobs]
+    out = pd.concat(parts, ignore_index=True)
+    out.attrs = {
+        key: int(sum(part.attrs[key] for part in parts)) for key in ("trials", "computed", "cached")
+    }
+    out.attrs["seconds"] = time.perf_counter() - start
     return out
 
 

@@ -358,3 +358,27 @@ def test_in_navigation_frame_turns_errors_and_places_paths_in_the_room():
         in_navigation_frame(frame, {"ant-loop": [1.0, math.nan, 0.0]})
     with pytest.raises(ValueError, match="lacks the columns"):
         in_navigation_frame(frame.drop(columns="x_est"), {"ant-loop": start})
+
+
+def test_sweeps_side_by_side_give_each_group_its_own_numbers():
+    thesis = grid(SMALL, filter_setting=[5, 10])
+    once = [dataclasses.replace(SMALL, noise=0.0)]
+    groups = [(thesis, 2), (once, 1)]
+    alone = pd.concat(
+        [sweep(g, trials_per_setting=n, root_seed=5, **QUIET) for g, n in groups],
+        ignore_index=True,
+    )
+    serial = experiments.sweeps(groups, root_seed=5, **QUIET)
+    pd.testing.assert_frame_equal(serial, alone)
+    assert serial.attrs["trials"] == 5 and serial.attrs["computed"] == 5
+    with concurrent.futures.ProcessPoolExecutor(2) as pool:
+        pooled = experiments.sweeps(groups, root_seed=5, executor=pool, **QUIET)
+    pd.testing.assert_frame_equal(pooled, alone)
+    with pytest.raises(ValueError, match="at least one"):
+        experiments.sweeps([], root_seed=5, **QUIET)
+    with pytest.raises(ValueError, match="pairs"):
+        experiments.sweeps([thesis], root_seed=5, **QUIET)
+    with pytest.raises(ValueError, match="trials_per_setting"):
+        experiments.sweeps([(thesis, 0)], root_seed=5, **QUIET)
+    with pytest.raises(ValueError, match="without one"):
+        experiments.sweeps([([dataclasses.replace(SMALL, seed=3)], 1)], root_seed=5, **QUIET)
