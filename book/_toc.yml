@@ -8,6 +8,8 @@ parts:
       - file: 03_histogram_method
   - caption: "Chapter 4 — performance"
     chapters:
+      - file: 06_2d_vs_3d
+      - file: 07_extended_run
       - file: 08_hallway_degeneracy
   - caption: "Chapter 3 — line extraction"
     chapters:
@@ -15,3 +17,6 @@ parts:
   - caption: "Chapter 4 — real data"
     chapters:
       - file: 10_real_data
+  - caption: "Beyond the thesis"
+    chapters:
+      - file: 11_beyond_the_thesis

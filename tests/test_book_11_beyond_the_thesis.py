@@ -1,0 +1,162 @@
+"""Chapter 11 runs headless in quick mode and records every matcher and the ablation."""
+
+from __future__ import annotations
+
+import pytest
+
+from ladar_core import datasets
+from ladar_core.matchers import MATCHERS
+
+QUICK_SCANS = {"profile1": 150, "profile3": 150, "hallway": 300}  # 15 s and 30 s at 10 Hz
+QUICK_LOG_SCANS = 500
+SIMULATED = ("profile1", "profile3", "hallway")
+LOGS = ("intel", "aces")
+
+
+def _logs_available() -> bool:
+    return all(
+        datasets.find(f"radish/{name}.{suffix}") is not None
+        for name in LOGS
+        for suffix in ("clf.bz2", "relations")
+    )
+
+
+@pytest.fixture(scope="module")
+def results(executed):
+    return executed("11_beyond_the_thesis")
+
+
+@pytest.fixture(scope="module")
+def logs(results):
+    if not _logs_available():
+        pytest.skip("radish logs not found (set LADAR_DATA)")
+    return results
+
+
+@pytest.mark.notebook
+def test_every_registered_matcher_has_a_row_on_every_scene(results):
+    assert results["quick"] is True and results["seed"] == 2011
+    assert results["matchers"] == list(MATCHERS)
+    for scene in SIMULATED:
+        rows = results["table"][scene]
+        assert set(rows) == set(MATCHERS), scene
+        for matcher, rec in rows.items():
+            assert rec["trials"] == 1, (scene, matcher)
+            assert rec["scans"] == QUICK_SCANS[scene]
+            assert rec["duration_s"] == pytest.approx((rec["scans"] - 1) / 10.0, abs=0.02)
+            assert rec["unusable_share"] == pytest.approx(rec["unusable"] / rec["scans"])
+            assert 0.0 <= rec["degenerate_share"] <= 1.0
+            assert rec["drift_cm_per_min"] >= 0 and rec["heading_drift_deg_per_min"] >= 0
+            assert rec["drift_cm_per_min"] == pytest.approx(
+                rec["final_error_cm"] / (rec["duration_s"] / 60.0)
+            )
+            assert 0 < rec["median_ms"] <= rec["ms_per_scan_all_passes"] * 1.5
+
+
+@pytest.mark.notebook
+def test_every_registered_matcher_has_a_row_on_every_log(logs):
+    for name in LOGS:
+        rows = logs["table"][name]
+        assert set(rows) == set(MATCHERS), name
+        for matcher, rec in rows.items():
+            assert rec["scans"] == QUICK_LOG_SCANS
+            # The relations of up to 10 s within the prefix (measured: 34 Intel, 78 ACES).
+            assert rec["relations"] == {"intel": 34, "aces": 78}[name], (name, matcher)
+            assert 0 <= rec["unusable"] < QUICK_LOG_SCANS
+            assert 0 < rec["median_ms"] < 200
+
+
+@pytest.mark.notebook
+def test_improved_matcher_beats_the_thesis_matcher_on_the_simulated_flights(results):
+    # Measured in quick mode: Profile 1 thesis-exact 710 cm/min and 25.7 deg/min, improved
+    # 4.4 cm/min and 0.23 deg/min; Profile 3 365 against 2.5 cm/min.
+    for scene in ("profile1", "profile3"):
+        thesis = results["table"][scene]["thesis"]
+        improved = results["table"][scene]["histogram"]
+        assert improved["drift_cm_per_min"] < 15.0
+        assert improved["drift_cm_per_min"] < thesis["drift_cm_per_min"] / 10
+        assert improved["unusable"] == 0 and thesis["unusable"] > 0
+    p1 = results["table"]["profile1"]
+    assert p1["histogram"]["heading_drift_deg_per_min"] < 1.0
+    assert p1["histogram"]["heading_drift_deg_per_min"] < p1["thesis"]["heading_drift_deg_per_min"]
+    # Point-to-plane ICP is near the improved matcher; point-to-point drifts (measured 159).
+    assert p1["icp"]["drift_cm_per_min"] < 25.0
+    assert p1["icp-point"]["drift_cm_per_min"] > 3 * p1["icp"]["drift_cm_per_min"]
+
+
+@pytest.mark.notebook
+def test_in_scan_motion_explains_much_of_the_thesis_matchers_drift(results):
+    for scene in ("profile1", "profile3"):
+        snapshot = results["thesis_snapshot"][scene]
+        moving = results["table"][scene]["thesis"]
+        assert snapshot["drift_cm_per_min"] < moving["drift_cm_per_min"]
+
+
+@pytest.mark.notebook
+def test_only_the_matchers_with_a_degeneracy_test_flag_the_hallway(results):
+    hallway = results["table"]["hallway"]
+    for matcher in ("thesis", "icp", "icp-point"):
+        assert hallway[matcher]["degenerate_share"] == 0.0
+    # Once the far end of the hallway is out of sight (about 20 s into the walk) the improved
+    # matcher flags its matches (measured 36 % of 30 s), the line matcher likewise (43 %).
+    assert hallway["histogram"]["degenerate_share"] > 0.2
+    assert hallway["lines"]["degenerate_share"] > 0.2
+    assert hallway["histogram"]["drift_cm_per_min"] < hallway["thesis"]["drift_cm_per_min"] / 10
+
+
+@pytest.mark.notebook
+def test_improved_matcher_beats_the_thesis_matcher_on_the_logs(logs):
+    # Measured: Intel 3.8 cm against 30 cm, ACES 9.6 cm against 31 cm (relations <= 10 s).
+    for name in LOGS:
+        thesis, improved = logs["table"][name]["thesis"], logs["table"][name]["histogram"]
+        assert improved["translation_m"] < thesis["translation_m"] / 2
+        assert improved["rotation_deg"] < thesis["rotation_deg"]
+    assert logs["table"]["intel"]["histogram"]["translation_m"] < 0.08
+
+
+@pytest.mark.notebook
+def test_ablation_covers_every_variant_and_its_baseline_is_the_table_row(results):
+    ablation = results["ablation"]
+    assert set(ablation) == set(results["ablation_settings"])
+    assert {"full", "no_refine", "no_deskew", "no_keyframes", "no_prediction"} <= set(ablation)
+    # Quick mode runs the ablation on Profile 1 only; its baseline is the table's trial.
+    assert set(ablation["no_refine"]) == {"profile1"} | ({"intel"} if _logs_available() else set())
+    table_row = results["table"]["profile1"]["histogram"]
+    for key, value in ablation["full"]["profile1"].items():
+        assert table_row[key] == value, key
+    # De-skewing has nothing to do on CARMEN logs (no sweep time): not run there.
+    assert "intel" not in ablation["no_deskew"]
+    timings = results["timings"]
+    n = len(MATCHERS)
+    assert timings["trials"] == 2 * n + 2 + n + len(ablation)
+    assert timings["trials_computed"] + timings["trials_cached"] == timings["trials"]
+
+
+@pytest.mark.notebook
+def test_refinement_and_deskewing_carry_the_improved_matcher(results):
+    # Measured in quick mode on Profile 1: without refinement x 11.5, without de-skewing x 14.9,
+    # with the thesis's odometry x 17.7 the full matcher's drift.
+    ablation = {key: rec["profile1"] for key, rec in results["ablation"].items()}
+    full = ablation["full"]["drift_cm_per_min"]
+    assert ablation["no_refine"]["drift_cm_per_min"] > 3 * full
+    assert ablation["no_deskew"]["drift_cm_per_min"] > 5 * full
+    assert ablation["thesis_odometry"]["drift_cm_per_min"] > 5 * full
+    heading = ablation["full"]["heading_drift_deg_per_min"]
+    assert ablation["no_refine"]["heading_drift_deg_per_min"] > 3 * heading
+    # The rotation window changes nothing here: the prediction's weight already keeps the search
+    # near the predicted turn (measured: identical to the digit).
+    assert ablation["no_rotation_window"]["drift_cm_per_min"] == pytest.approx(full, rel=0.2)
+
+
+@pytest.mark.notebook
+def test_refinement_is_worth_it_on_the_intel_log_too(logs):
+    ablation = logs["ablation"]
+    full = ablation["full"]["intel"]
+    table_row = logs["table"]["intel"]["histogram"]
+    for key, value in full.items():
+        assert table_row[key] == value, key
+    # Measured: 9.8 cm without refinement against 3.8 cm.
+    assert ablation["no_refine"]["intel"]["translation_m"] > 1.5 * full["translation_m"]
+    for key, rec in ablation.items():
+        if key != "no_deskew":
+            assert rec["intel"]["relations"] == full["relations"]
