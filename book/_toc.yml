@@ -8,8 +8,6 @@ parts:
       - file: 03_histogram_method
   - caption: "Chapter 4 — performance"
     chapters:
-      - file: 06_2d_vs_3d
-      - file: 07_extended_run
       - file: 08_hallway_degeneracy
   - caption: "Chapter 3 — line extraction"
     chapters:
