@@ -67,7 +67,9 @@ class HistogramConfig:
         Translation search half-width per axis about the prior's, metres (capped at
         ``window / 4``).
     across_tolerance_deg : float
-        A point counts for an axis when its wall is within this angle of perpendicular to it.
+        A point counts for an axis when its wall is at least this angle away from parallel to
+        the axis, degrees: a wall along an axis says nothing of the motion along it (0: every
+        point counts for both axes; 90: none does).
     min_axis_support : float
         Least summed weight of such points in each scan for an axis not to be degenerate.
     filter_setting : int
