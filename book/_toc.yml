@@ -8,6 +8,8 @@ parts:
       - file: 03_histogram_method
   - caption: "Chapter 4 — performance"
     chapters:
+      - file: 04_noise_and_update_rate
+      - file: 05_filter_selection
       - file: 08_hallway_degeneracy
   - caption: "Chapter 3 — line extraction"
     chapters:
