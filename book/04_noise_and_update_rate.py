@@ -737,6 +737,17 @@ comparison = pd.DataFrame(
 comparison
 
 # %%
+results["thesis"] = {
+    "trials": 25,
+    "fig4_3": "1 and 5 Hz perform similar, and better than the 10 Hz",
+    "fig4_4": "poor performance at the 1 Hz rate",
+    "fig4_5_x_right_at_9_and_10s": 0,
+    "fig4_5_heading": "still performed well",
+    "drift_cm_per_min": 10.0,
+    "drift_sigma_cm_per_min": 15.0,
+    "drift_deg_per_min": 1.0,
+}
+results["comparison"] = comparison.to_dict(orient="records")
 write_results(RESULTS_DIR, "04_noise_and_update_rate", results)
 
 # %% [markdown]

@@ -416,6 +416,7 @@ results["best_filter"] = {
     "whole_run_median": int(whole_median.idxmin()),
     "whole_run_median_cm": float(whole_median.min()),
     "room_heading_sigma_deg": {str(f): float(v) for f, v in room["heading σ (°)"].items()},
+    "room_rms_cm": {str(f): float(100 * v) for f, v in room_rms.items()},
     "thesis": [10, 15],
 }
 best = pd.DataFrame(
@@ -498,6 +499,7 @@ comparison = pd.DataFrame(
 comparison
 
 # %%
+results["comparison"] = comparison.to_dict(orient="records")
 write_results(RESULTS_DIR, "05_filter_selection", results)
 
 # %% [markdown]

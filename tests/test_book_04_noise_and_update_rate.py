@@ -95,3 +95,12 @@ def test_window_aliases_only_at_1_hz(results):
     # A jump of the error by more than 2 m between two scans: 10 Hz steps (16 cm) cannot alias.
     assert results["rates_profile1"]["thesis"]["10Hz"]["window_aliases"] == 0
     assert results["fig4_5"]["profile3_faster"]["trials_with_x_jump"] == 3
+
+
+@pytest.mark.notebook
+def test_thesis_values_and_the_comparison_are_recorded(results):
+    assert results["thesis"]["fig4_5_x_right_at_9_and_10s"] == 0
+    assert results["thesis"]["trials"] == 25
+    rows = results["comparison"]
+    assert len(rows) == 7
+    assert all(set(row) == {"quantity", "thesis", "ours", "difference"} for row in rows)

@@ -54,6 +54,8 @@ def test_best_filter_and_paths(results):
     assert best["thesis"] == [10, 15]
     assert 10 <= best["room_part_rms"] <= 20
     assert best["room_part_rms_cm"] < 50.0
+    assert best["room_part_rms_cm"] == pytest.approx(min(best["room_rms_cm"].values()))
+    assert len(results["comparison"]) == 7
     paths = results["paths"]
     assert paths["15"]["ending_in_view"] == paths["15"]["trials"] == 3
     assert paths["15"]["final_position_median_cm"] < paths["5"]["final_position_median_cm"]
