@@ -79,7 +79,7 @@ from ladar_core.frames import wrap_angle
 from ladar_core.matchers import ThesisHistogramMatcher
 from ladar_core.plotting import plot_error_bands, use_book_style
 from ladar_core.quadrotor import builtin_profile
-from ladar_core.results import write_results
+from ladar_core.results import reproduction_row, write_results
 from ladar_core.scene import builtin_scene
 from ladar_core.sensors import get_sensor
 from ladar_core.simulate import simulate_scan
@@ -748,6 +748,74 @@ results["thesis"] = {
     "drift_deg_per_min": 1.0,
 }
 results["comparison"] = comparison.to_dict(orient="records")
+noise_thesis = [results["noise"][f"thesis_{n}cm"]["position_median_cm"] for n in ("0", "2", "3.8")]
+better_5 = r1["5Hz"]["position_median_cm"] < r1["10Hz"]["position_median_cm"]
+better_1 = r1["1Hz"]["position_median_cm"] < r1["10Hz"]["position_median_cm"]
+fast = f45["profile3_faster"]
+fails_like_thesis = fast["x_right_at_9_and_10s"] == 0 and fast["9s"]["heading_wrong"] == 0
+results["reproduction"] = [
+    reproduction_row(
+        "sec 4.1",
+        "Monte Carlo trials per setting; x, y and heading errors, mean and σ along the run",
+        "25 trials",
+        f"{TRIALS} trials per setting (thesis-exact), {IMPROVED_TRIALS} (improved); seeded, "
+        "on any executor",
+        "reproduced",
+    ),
+    reproduction_row(
+        "sec 4.1.2",
+        "noise levels 0, 2, 3.8 cm (Profile 1, 10 Hz, filter 10)",
+        "processed; no numbers given",
+        "median final error " + " / ".join(f"{v:.0f}" for v in noise_thesis) + " cm",
+        "reproduced" if noise_thesis[0] <= noise_thesis[1] <= noise_thesis[2] else "differs",
+        ""
+        if noise_thesis[0] <= noise_thesis[1] <= noise_thesis[2]
+        else "error not rising with noise",
+    ),
+    reproduction_row(
+        "Fig 4.3",
+        "update rate on Profile 1: 5 Hz against 10 Hz",
+        "5 Hz more accurate than 10 Hz",
+        f"median final error {r1['5Hz']['position_median_cm']:.0f} vs "
+        f"{r1['10Hz']['position_median_cm']:.0f} cm",
+        "reproduced" if better_5 else "differs",
+        "" if better_5 else "10 Hz ended closer in our trials",
+    ),
+    reproduction_row(
+        "Fig 4.3",
+        "update rate on Profile 1: 1 Hz against 10 Hz",
+        "1 Hz more accurate than 10 Hz",
+        f"median {r1['1Hz']['position_median_cm']:.0f} vs {r1['10Hz']['position_median_cm']:.0f} "
+        f"cm; {r1['1Hz']['heading_failures']} of {r1['1Hz']['trials']} trials take a quarter turn",
+        "reproduced" if better_1 else "differs",
+        "holds in the median; some of our 1 Hz steps turn by more than 45° and alias with 90°"
+        if better_1
+        else "our turns between 1 Hz scans alias with the 90° ambiguity",
+    ),
+    reproduction_row(
+        "Fig 4.4–4.5",
+        "Profile 3 at 10 and 5 Hz",
+        "good (only 1 Hz poor)",
+        f"{r3['10Hz']['heading_failures']} and {r3['5Hz']['heading_failures']} of "
+        f"{r3['10Hz']['trials']} trials take a wrong turn",
+        "reproduced" if r3["10Hz"]["heading_failures"] == 0 else "differs",
+        "our Profile 3 turns round inside a symmetric hallway, where the half turn's peak is "
+        "nearly as high as the true one"
+        if r3["10Hz"]["heading_failures"]
+        else "",
+    ),
+    reproduction_row(
+        "Fig 4.4–4.5",
+        "1 Hz on Profile 3: trials right in x at 9–10 s; heading",
+        "0 of 25 right in x; heading right",
+        f"{fast['x_right_at_9_and_10s']} of {fast['trials']} right, heading wrong in "
+        f"{fast['9s']['heading_wrong']} (flown {SPEEDUP:g}× faster); "
+        f"{f45['profile3']['x_right_at_9_and_10s']} of {f45['profile3']['trials']} at our speed",
+        "reproduced" if fails_like_thesis else "differs",
+        f"only on a flight {SPEEDUP:g}× faster than ours: the failure is a step over 2 m, half "
+        "the 4 m window",
+    ),
+]
 write_results(RESULTS_DIR, "04_noise_and_update_rate", results)
 
 # %% [markdown]

@@ -68,7 +68,7 @@ from ladar_core.matchers import ThesisHistogramMatcher
 from ladar_core.odometry import OdometryConfig
 from ladar_core.plotting import plot_scene, use_book_style
 from ladar_core.quadrotor import builtin_profile
-from ladar_core.results import write_results
+from ladar_core.results import reproduction_row, write_results
 from ladar_core.scene import builtin_scene
 from ladar_core.sensors import get_sensor
 from ladar_core.simulate import simulate_run
@@ -500,6 +500,44 @@ comparison
 
 # %%
 results["comparison"] = comparison.to_dict(orient="records")
+best_in_range = 10 <= b["room_part_rms"] <= 15
+low_worse = min(room.loc[f, "heading σ (°)"] for f in low) > max(
+    room.loc[f, "heading σ (°)"] for f in good
+)
+results["reproduction"] = [
+    reproduction_row(
+        "Fig 4.6–4.10",
+        "best filter setting, Profile 3, 2 cm, 10 Hz",
+        "between 10 and 15",
+        f"{b['room_part_rms']} (room part, RMS {b['room_part_rms_cm']:.0f} cm); "
+        f"{b['whole_run_median']} over the whole flight",
+        "reproduced" if best_in_range else "differs",
+        "the hallway's half turns swamp the whole-flight ranking, so the room part decides"
+        if best_in_range
+        else "another setting ranked first in the room part",
+    ),
+    reproduction_row(
+        "Fig 4.6–4.10",
+        "low filter settings pick up heading error",
+        "large heading error and σ at low settings",
+        "heading σ "
+        + ", ".join(f"{room.loc[f, 'heading σ (°)']:.0f}° ({f})" for f in low)
+        + " vs "
+        + ", ".join(f"{room.loc[f, 'heading σ (°)']:.1f}° ({f})" for f in good),
+        "reproduced" if low_worse else "differs",
+        "" if low_worse else "low settings were not worse in heading",
+    ),
+    reproduction_row(
+        "Fig 3.12–3.13",
+        "max angle-histogram bin on the scans of Profile 3, no filter / filter 15",
+        "3 / 15–20",
+        f"{pc['0']['median']:.0f} / {pc['15']['median']:.0f} "
+        f"(room {pc['15']['median in the room']:.0f}, "
+        f"hallway {pc['15']['median in the hallway']:.0f})",
+        "reproduced" if pc["0"]["median"] <= 5 and pc["15"]["median"] >= 10 else "differs",
+        "our 2 cm noise is above the thesis's real scans' 0.91 cm",
+    ),
+]
 write_results(RESULTS_DIR, "05_filter_selection", results)
 
 # %% [markdown]
