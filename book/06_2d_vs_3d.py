@@ -143,7 +143,7 @@ groups = [  # (settings, trials per setting); the long trials first
 # of the chapter reads them back. Trial *i* of every setting gets the same seed
 # (`common_seeds=True`): the 2D and the 3D run of a trial draw the same range noise, so that
 # what differs between them is the tilt, and a bounded trial is the whole-circle trial of the
-# same index until that one's first wrong turn.
+# same index until that one's first wrong turn (or rejected tie, see below).
 
 # %%
 started = time.perf_counter()
@@ -279,16 +279,16 @@ print(
 )
 
 # %% [markdown]
-# Look at the grey band: every trace steps by 180° while the vehicle is in the hallway, most of
-# them more than once, back and forth, and some again later in the room. In the hallway the
-# scanner sees two long parallel walls and, through the door, a wedge of the room. Directions
-# along the two walls fill the angle histogram at ψ and ψ + 180°, so the histogram turned by a
-# half turn lies on itself except for the few points through the door; with 4 cm of noise those
-# few points do not always win, and the whole-circle search picks the half turn
-# (`tests/test_matchers.py` shows it on pairs of scans in a plain hallway: about half of them).
-# With the heading 180° off, every later translation is turned the wrong way, and the final
-# errors are tens of metres. On Profile 1 the room's rectangle offers the quarter turn instead,
-# which the search takes far more rarely (the counts printed above).
+# Look at the grey band (the heading errors are unwrapped, so that a half turn is a step of 180°):
+# every trace steps while the vehicle is in the hallway, most of them several times, and none after
+# it has left. In the hallway the scanner sees two long parallel walls and, through the door, a
+# wedge of the room. Directions along the two walls fill the angle histogram at ψ and ψ + 180°, so
+# the histogram turned by a half turn lies on itself except for the few points through the door;
+# with 4 cm of noise those few points do not always win, and the whole-circle search picks the half
+# turn (`tests/test_matchers.py` shows it on pairs of scans in a plain hallway: about half of them).
+# With the heading 180° off, every later translation is turned the wrong way, and the final errors
+# are tens of metres. On Profile 1 the room's rectangle offers the quarter turn instead, which the
+# search takes far more rarely (the counts printed above).
 #
 # A half turn in 0.1 s is not a motion a quadrotor makes; bounding the search to ±45° per scan
 # removes every wrong turn. It changes one other thing: where the whole circle holds two equal
@@ -565,8 +565,11 @@ wt = results["wrong_turns"]
 real_p1 = results["realistic_scans"]["p1_2d"]
 
 
+WIDER = 1.25  # σ ratios within 0.8–1.25 are "about equal" at 25 trials
+
+
 def verdict(ratio):
-    return "wider" if ratio > 1.1 else ("narrower" if ratio < 0.9 else "about equal")
+    return "wider" if ratio > WIDER else ("narrower" if ratio < 1 / WIDER else "about equal")
 
 
 def means(entry):
@@ -645,7 +648,7 @@ results["reproduction"] = [
         "2D vs 3D on Profile 4 (4 cm, 10 Hz, filter 15)",
         "similar means; 3D more spread out, especially y at the end",
         spreads(r11),
-        "reproduced" if r11["y_final"] > 1.0 else "differs",
+        "reproduced" if r11["y_final"] > WIDER else "differs",
         note,
     ),
     reproduction_row(
@@ -653,7 +656,7 @@ results["reproduction"] = [
         "2D vs 3D on Profile 1 (2 cm, 10 Hz, filter 10)",
         "similar; 3D larger ending σ",
         spreads(r12),
-        "reproduced" if max(r12["x_final"], r12["y_final"]) > 1.0 else "differs",
+        "reproduced" if max(r12["x_final"], r12["y_final"]) > WIDER else "differs",
         note,
     ),
 ]

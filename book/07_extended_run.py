@@ -292,14 +292,16 @@ print(
 )
 
 # %% [markdown]
-# Each trace is one trial's heading error. All of them leave 0° inside the first grey band,
-# Profile 3's first visit to the hallway, in steps of 180°: the hallway's two walls look the same
-# turned by a half turn (chapter 6), and with 2 cm of noise the whole-circle search picks the
-# wrong one. After that the trials keep stepping by half turns, in the room too: their estimate
-# has left the room, and what the matcher compares no longer resembles the scene. The mean and
-# σ of such trials describe nothing; the thesis's Fig 4.13 shows no such jumps, so Fig 4.13 is
-# reproduced with the rotation search bounded to ±45° per scan — a bound a quadrotor turning a
-# few degrees per tenth of a second never meets.
+# Each trace is one trial's heading error, unwrapped so that a half turn is a step of 180°. All
+# of them leave 0° inside the first grey band, Profile 3's first visit to the hallway, and step
+# again in the second: the hallway's two walls look the same turned by a half turn (chapter 6),
+# and with 2 cm of noise the whole-circle search picks the wrong one. Between the visits each
+# trace stays at its multiple of 180°: in the room the search finds the right turn, but the path
+# is already turned. An even number of half turns leaves the heading right, not the path flown
+# meanwhile: the final position errors are tens of metres. The mean and σ of such trials
+# describe nothing, and the thesis's Fig 4.13 shows no such jumps, so Fig 4.13 is reproduced
+# with the rotation search bounded to ±45° per scan — a bound a quadrotor turning a few degrees
+# per tenth of a second never meets.
 #
 # ## Fig 4.13: the error along the run
 

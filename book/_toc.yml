@@ -10,6 +10,8 @@ parts:
     chapters:
       - file: 04_noise_and_update_rate
       - file: 05_filter_selection
+      - file: 06_2d_vs_3d
+      - file: 07_extended_run
       - file: 08_hallway_degeneracy
   - caption: "Chapter 3 — line extraction"
     chapters:

@@ -114,5 +114,5 @@ def test_reproduction_rows(results):
             "Fig 4.11": ratio["y_final"],
             "Fig 4.12": max(ratio["x_final"], ratio["y_final"]),
         }
-        assert rows[ref]["status"] == ("reproduced" if expected[ref] > 1.0 else "differs")
+        assert rows[ref]["status"] == ("reproduced" if expected[ref] > 1.25 else "differs")
         assert "±45°" in rows[ref]["note"]
