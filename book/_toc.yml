@@ -1,22 +1,22 @@
 format: jb-book
 root: index
 parts:
-  - caption: "Chapter 3 — the method"
+  - caption: "The method (thesis chapter 3)"
     chapters:
       - file: 01_scanner_simulation
       - file: 02_frames_and_flight
       - file: 03_histogram_method
-  - caption: "Chapter 4 — performance"
+  - caption: "Simulated performance (thesis section 4.1)"
     chapters:
       - file: 04_noise_and_update_rate
       - file: 05_filter_selection
       - file: 06_2d_vs_3d
       - file: 07_extended_run
       - file: 08_hallway_degeneracy
-  - caption: "Chapter 3 — line extraction"
+  - caption: "Line extraction (thesis sections 3.4 and 4.2.3)"
     chapters:
       - file: 09_line_extraction
-  - caption: "Chapter 4 — real data"
+  - caption: "Real data (thesis section 4.2)"
     chapters:
       - file: 10_real_data
   - caption: "Beyond the thesis"

@@ -44,7 +44,8 @@ def aces_log(aces_log_path):
 
 @pytest.fixture(scope="session")
 def executed(tmp_path_factory):
-    """Run a chapter once per session (QUICK=True) and return its results JSON."""
+    """Run a chapter once per session (QUICK=True) and return its results JSON; every chapter
+    writes to ``executed.results_dir``."""
     import jupytext
     import papermill
 
@@ -68,4 +69,5 @@ def executed(tmp_path_factory):
             cache[chapter] = read_results(out / "results", chapter)
         return cache[chapter]
 
+    run.results_dir = out / "results"
     return run
