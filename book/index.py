@@ -80,19 +80,18 @@ display(
 
 
 # %% tags=["remove-input"]
-def _table(frame: pd.DataFrame) -> str:
-    lines = ["| ref | what | thesis | ours | status | why / what stands in | chapter |"]
-    lines.append("|---|---|---|---|---|---|---|")
-    for row in frame.itertuples():
-        cells = [row.ref, row.what, row.thesis, row.ours, f"**{row.status}**", row.note]
-        cells = [str(c).replace("|", "/").replace("\n", " ") for c in cells]
-        lines.append("| " + " | ".join([*cells, row.chapter]) + " |")
-    return "\n".join(lines)
-
-
 order = {ref: i for i, ref in enumerate(targets)}
-ordered = summary.assign(_order=summary["ref"].map(order).fillna(len(order)))
-display(Markdown(_table(ordered.sort_values(["_order", "chapter"], kind="stable"))))
+table = (
+    summary.assign(_order=summary["ref"].map(order).fillna(len(order)))
+    .sort_values(["_order", "chapter"], kind="stable")
+    .drop(columns="_order")
+    .rename(columns={"note": "why it differs / what stands in"})
+)
+(
+    table.style.hide(axis="index")
+    .map(lambda status: "font-weight: bold", subset=["status"])
+    .set_properties(**{"text-align": "left", "vertical-align": "top"})
+)
 
 # %% tags=["remove-input"]
 if unanswered:
