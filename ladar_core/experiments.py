@@ -98,6 +98,7 @@ import numpy as np
 import pandas as pd
 
 from . import __version__
+from .filters import check_filter_setting
 from .frames import compose, wrap_angle
 from .matchers import MATCHERS, make_matcher
 from .metrics import run_errors
@@ -314,13 +315,7 @@ class Trial:
         object.__setattr__(self, "matcher_settings", pairs)
         if "filter_setting" in dict(pairs):
             raise ValueError("give the filter as Trial.filter_setting, not in matcher_settings")
-        if not isinstance(self.filter_setting, numbers.Integral) or not (
-            0 <= self.filter_setting <= 1000
-        ):
-            raise ValueError(
-                f"Expected a filter setting in 0-1000 points, got {self.filter_setting!r}"
-            )
-        object.__setattr__(self, "filter_setting", int(self.filter_setting))
+        object.__setattr__(self, "filter_setting", check_filter_setting(self.filter_setting))
         if name not in _FILTERED_MATCHERS and self.filter_setting:
             raise ValueError(f"matcher {name!r} takes no filter setting")
         if not name.startswith("icp"):  # building ICP would import Open3D

@@ -9,9 +9,35 @@ ends.
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
-__all__ = ["moving_average"]
+__all__ = ["MAX_FILTER_SETTING", "check_filter_setting", "moving_average"]
+
+MAX_FILTER_SETTING = 1000
+"""Largest filter setting accepted, points (the thesis tried 0–20)."""
+
+
+def check_filter_setting(setting) -> int:
+    """A filter setting checked: a whole number of points in ``[0, MAX_FILTER_SETTING]``.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ValueError
+        When ``setting`` is not a whole number (floats and booleans included) or is out of range.
+    """
+    whole = isinstance(setting, numbers.Integral) and not isinstance(setting, bool)
+    if not (whole and 0 <= setting <= MAX_FILTER_SETTING):
+        raise ValueError(
+            f"Expected a filter_setting of 0 or more points (at most {MAX_FILTER_SETTING}), "
+            f"got {setting!r}"
+        )
+    return int(setting)
 
 
 def moving_average(points, setting: int, *, closed: bool) -> np.ndarray:
@@ -23,7 +49,8 @@ def moving_average(points, setting: int, *, closed: bool) -> np.ndarray:
         Valid scan points in scan order, metres.
     setting : int
         Number of points averaged, 0–20 in the thesis; 0 and 1 mean no filtering. An even
-        setting averages one more point after the centre than before it.
+        setting averages one more point after the centre than before it (see
+        :func:`check_filter_setting`).
     closed : bool
         True for a full-revolution scan (the last point neighbours the first).
 
@@ -34,9 +61,7 @@ def moving_average(points, setting: int, *, closed: bool) -> np.ndarray:
     pts = np.asarray(points, dtype=float)
     if pts.ndim != 2 or pts.shape[1] != 2:
         raise ValueError(f"Expected points with shape (m, 2), got {pts.shape}")
-    setting = int(setting)
-    if setting < 0:
-        raise ValueError(f"Expected a filter setting >= 0, got {setting}")
+    setting = check_filter_setting(setting)
     m = pts.shape[0]
     if setting <= 1 or m == 0:
         return pts.copy()

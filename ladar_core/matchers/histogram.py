@@ -33,7 +33,7 @@ import math
 
 import numpy as np
 
-from ..filters import moving_average
+from ..filters import check_filter_setting, moving_average
 from ..frames import wrap_angle
 from ..scan import Scan
 from .base import Matcher, MatchResult, MotionPrior
@@ -137,10 +137,7 @@ class HistogramConfig:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"Expected a positive {name}, got {value!r}")
-        if not (isinstance(self.filter_setting, int) and self.filter_setting >= 0):
-            raise ValueError(
-                f"Expected a filter_setting of 0 or more points, got {self.filter_setting!r}"
-            )
+        check_filter_setting(self.filter_setting)
         if abs(360.0 / self.angle_bin_deg - round(360.0 / self.angle_bin_deg)) > 1e-6:
             raise ValueError(f"Expected angle_bin_deg to divide 360, got {self.angle_bin_deg!r}")
         if abs(self.window / self.distance_bin - round(self.window / self.distance_bin)) > 1e-6:

@@ -31,7 +31,7 @@ import math
 
 import numpy as np
 
-from ..filters import moving_average
+from ..filters import check_filter_setting, moving_average
 from ..frames import rotation_2d, wrap_angle
 from ..scan import Scan
 from .base import Matcher, MatchResult, MotionPrior
@@ -84,8 +84,7 @@ class ThesisConfig:
                 raise ValueError(f"Expected {label} to be a whole number >= 2, got {n!r}")
         if abs(360.0 / self.fold_deg - round(360.0 / self.fold_deg)) > 1e-9:
             raise ValueError(f"Expected fold_deg to divide 360, got {self.fold_deg!r}")
-        if not 0 <= self.filter_setting <= 1000:
-            raise ValueError(f"Expected a filter setting in [0, 1000], got {self.filter_setting!r}")
+        check_filter_setting(self.filter_setting)
         if not (math.isfinite(self.max_rotation_deg) and 0 < self.max_rotation_deg <= 180):
             raise ValueError(
                 f"Expected max_rotation_deg in (0, 180] degrees, got {self.max_rotation_deg!r}"
