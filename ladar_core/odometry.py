@@ -321,26 +321,30 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
             pose=relative(key_pose, predicted), rotation_window=rotation_window, **sigmas
         )
         result = matcher.match(key_scan, scan, prior)
-        if not result.usable and config.keyframes and key_scan is not previous_scan:
-            step_prior = MotionPrior(
-                pose=relative(poses[k - 1], predicted), rotation_window=rotation_window, **sigmas
-            )
-            fallback = matcher.match(previous_scan, scan, step_prior)
-            if fallback.usable:
-                key_scan, key_pose = previous_scan, poses[k - 1]
-                keyframe[k - 1] = True
-                result = fallback
-        if not result.usable and config.predict and np.any(step):
-            # The prediction itself may be what is wrong (a bad step extrapolated): try once
-            # more from the previous scan with no motion predicted.
-            retry = matcher.match(
-                previous_scan, scan, MotionPrior(pose=np.zeros(3), rotation_window=rotation_window)
-            )
-            # A degenerate retry would hold its free direction at zero motion: not a rescue.
-            if retry.usable and not retry.degenerate:
-                key_scan, key_pose = previous_scan, poses[k - 1]
-                keyframe[k - 1] = True
-                result = retry
+        if not result.usable:
+            # Rescues, matched against the previous scan (which then becomes the keyframe):
+            # first with the same prediction (the keyframe may just be too far behind), then
+            # with no motion predicted (the prediction itself may be what is wrong: a bad step
+            # extrapolated). A degenerate second rescue would hold its free direction at zero
+            # motion, so it is no rescue.
+            rescues = []
+            if config.keyframes and key_scan is not previous_scan:
+                step_prior = MotionPrior(
+                    pose=relative(poses[k - 1], predicted),
+                    rotation_window=rotation_window,
+                    **sigmas,
+                )
+                rescues.append((step_prior, True))
+            if config.predict and np.any(step):
+                zero_prior = MotionPrior(pose=np.zeros(3), rotation_window=rotation_window)
+                rescues.append((zero_prior, False))
+            for rescue_prior, degenerate_allowed in rescues:
+                rescue = matcher.match(previous_scan, scan, rescue_prior)
+                if rescue.usable and (degenerate_allowed or not rescue.degenerate):
+                    key_scan, key_pose = previous_scan, poses[k - 1]
+                    keyframe[k - 1] = True
+                    result = rescue
+                    break
         results.append(result)
         if result.usable:
             poses[k] = compose(key_pose, result.pose)
