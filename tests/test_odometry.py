@@ -9,7 +9,7 @@ import pytest
 
 from ladar_core.deskew import deskew, pose_after
 from ladar_core.frames import compose, relative, transform_points, wrap_angle
-from ladar_core.matchers import HistogramMatcher, ThesisHistogramMatcher
+from ladar_core.matchers import HistogramMatcher, MatchResult, ThesisHistogramMatcher
 from ladar_core.odometry import OdometryConfig, run_odometry, select_scans
 from ladar_core.scan import ScanSequence
 from ladar_core.scene import builtin_scene
@@ -72,7 +72,10 @@ def test_in_scan_motion_compensation_pays_off():
     run = _run(noise=0.0)
     with_it = _final_error(run_odometry(run.scans, HistogramMatcher()), run)
     without = _final_error(
-        run_odometry(run.scans, HistogramMatcher(), OdometryConfig(deskew_passes=0)), run
+        run_odometry(
+            run.scans, HistogramMatcher(), OdometryConfig(deskew_passes=0, keyframe_translation=1.0)
+        ),
+        run,
     )
     assert with_it[1] < without[1] / 3
 
@@ -156,3 +159,58 @@ def test_levelling_with_an_ins_removes_the_tilt_error():
     # matching and in-scan motion).
     assert np.mean(worst["levelled"]) < 0.06
     assert np.mean(worst["levelled"]) < 0.6 * np.mean(worst["tilted"])
+
+
+class _Scripted:
+    """A stand-in matcher: every scan moves 10 cm along x, except that the match into scan
+    ``bad`` fails unless it is asked from the previous scan with no motion predicted; then it
+    answers 5 cm (flagged degenerate if ``degenerate``). Records every prior it is asked with."""
+
+    def __init__(self, times, bad, degenerate=False):
+        self.times, self.bad, self.degenerate, self.asked = list(times), bad, degenerate, []
+
+    def match(self, reference, current, prior):
+        i, j = self.times.index(current.time), self.times.index(reference.time)
+        self.asked.append((i, j, prior.pose.copy()))
+        if i != self.bad:
+            return MatchResult(pose=np.array([0.1 * (i - j), 0.0, 0.0]), usable=True, quality=1.0)
+        if j == i - 1 and not np.any(prior.pose):
+            return MatchResult(
+                pose=np.array([0.05, 0.0, 0.0]),
+                usable=True,
+                quality=1.0,
+                degenerate_x=self.degenerate,
+            )
+        return MatchResult.failure("scripted failure")
+
+
+@pytest.mark.parametrize("degenerate", [False, True])
+def test_a_failed_match_is_retried_from_the_previous_scan_with_no_motion_predicted(degenerate):
+    scans = _run(duration=1.0, noise=0.0).scans[:8]
+    matcher = _Scripted([s.time for s in scans], bad=5, degenerate=degenerate)
+    result = run_odometry(scans, matcher, OdometryConfig(deskew_passes=0, keyframe_translation=1.0))
+    asked_for_5 = [(j, pose) for i, j, pose in matcher.asked if i == 5]
+    # From the keyframe (scan 0) with the prediction, from scan 4 with it, from scan 4 with none.
+    assert [j for j, _ in asked_for_5] == [0, 4, 4]
+    np.testing.assert_allclose(asked_for_5[0][1], [0.5, 0.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(asked_for_5[1][1], [0.1, 0.0, 0.0], atol=1e-12)
+    np.testing.assert_array_equal(asked_for_5[2][1], np.zeros(3))
+    if degenerate:
+        # Held at zero along its free axis, the rescue is refused: the prediction stands.
+        assert not result.usable[5] and result.n_unusable == 1
+        np.testing.assert_allclose(result.poses[5], [0.5, 0.0, 0.0], atol=1e-12)
+        assert not result.keyframe[4]
+    else:
+        assert result.usable.all()
+        np.testing.assert_allclose(result.poses[5], [0.45, 0.0, 0.0], atol=1e-12)
+        assert result.keyframe[4]  # the previous scan became the reference
+
+
+def test_without_a_prediction_the_fallback_already_predicts_no_motion_and_is_not_repeated():
+    scans = _run(duration=1.0, noise=0.0).scans[:8]
+    matcher = _Scripted([s.time for s in scans], bad=5)
+    config = OdometryConfig(deskew_passes=0, keyframe_translation=1.0, predict=False)
+    result = run_odometry(scans, matcher, config)
+    assert [j for i, j, _ in matcher.asked if i == 5] == [0, 4]
+    assert result.usable[5] and result.keyframe[4]
+    np.testing.assert_allclose(result.poses[5], [0.45, 0.0, 0.0], atol=1e-12)
