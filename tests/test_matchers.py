@@ -336,3 +336,11 @@ def test_prior_standard_deviations_must_be_positive():
         MotionPrior(translation_sigma=0.0)
     with pytest.raises(ValueError, match="standard deviations"):
         MotionPrior(rotation_sigma=-1.0)
+
+
+@pytest.mark.parametrize("cls", [HistogramMatcher, ThesisHistogramMatcher])
+def test_a_setting_the_matcher_does_not_have_is_named_with_its_settings(cls):
+    with pytest.raises(ValueError, match=r"has no setting 'refin'; its settings: .*filter_setting"):
+        cls(refin=False)
+    with pytest.raises(ValueError, match="has no setting 'bogus'"):
+        make_matcher(cls.name, bogus=1)

@@ -11,8 +11,6 @@ name           matcher
 =============  ==================================================================
 """
 
-import dataclasses
-
 from .base import Matcher, MatchResult, MotionPrior
 from .histogram import HistogramConfig, HistogramMatcher
 from .lines import LineMatcher, LineMatcherConfig
@@ -47,36 +45,15 @@ def make_matcher(name: str, **settings) -> Matcher:
         matchers take no ``filter_setting``, for instance), or when a value is out of range.
     """
     key = name.strip().lower()
-    if key not in MATCHERS:
-        raise KeyError(f"unknown matcher {name!r}; known matchers: {', '.join(MATCHERS)}")
-    if key == "lines":
-        return LineMatcher(**settings)  # it checks its own and its line extractor's settings
-    known = [f.name for f in dataclasses.fields(_config_class(key))]
-    unknown = sorted(set(settings) - set(known) - {"config"})
-    if unknown:
-        raise ValueError(
-            f"matcher {key!r} has no setting {', '.join(map(repr, unknown))}; "
-            f"its settings: {', '.join(known)}"
-        )
-    return _construct(key, settings)
-
-
-def _config_class(key: str):
-    if key == "thesis":
-        return ThesisConfig
-    if key == "histogram":
-        return HistogramConfig
-    from .icp import IcpConfig
-
-    return IcpConfig
-
-
-def _construct(key: str, settings: dict) -> Matcher:
     if key == "thesis":
         return ThesisHistogramMatcher(**settings)
     if key == "histogram":
         return HistogramMatcher(**settings)
-    from .icp import IcpMatcher
+    if key == "lines":
+        return LineMatcher(**settings)
+    if key in ("icp", "icp-point"):
+        from .icp import IcpMatcher
 
-    method = "point_to_plane" if key == "icp" else "point_to_point"
-    return IcpMatcher(method=method, **settings)
+        method = "point_to_plane" if key == "icp" else "point_to_point"
+        return IcpMatcher(method=method, **settings)
+    raise KeyError(f"unknown matcher {name!r}; known matchers: {', '.join(MATCHERS)}")

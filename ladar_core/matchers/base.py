@@ -24,7 +24,7 @@ import numpy as np
 from ..frames import check_poses, compose, inverse
 from ..scan import Scan
 
-__all__ = ["MatchResult", "Matcher", "MotionPrior", "as_prior"]
+__all__ = ["MatchResult", "Matcher", "MotionPrior", "as_prior", "configured"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -65,6 +65,34 @@ class MotionPrior:
         if not self.translation_sigma > 0 or not self.rotation_sigma > 0:
             raise ValueError("Expected positive prior standard deviations")
         object.__setattr__(self, "pose", pose)
+
+
+def configured(config_class, config, settings: dict, matcher: str):
+    """A matcher's config: ``config`` (default ``config_class()``) with ``settings`` replaced.
+
+    Parameters
+    ----------
+    config_class : dataclass type
+    config : config_class or None
+    settings : dict
+        Field overrides.
+    matcher : str
+        The matcher's name, for the message.
+
+    Raises
+    ------
+    ValueError
+        When a setting is not a field of ``config_class`` (naming its fields), or from the
+        config's own checks of the values.
+    """
+    known = [f.name for f in dataclasses.fields(config_class)]
+    unknown = sorted(set(settings) - set(known))
+    if unknown:
+        raise ValueError(
+            f"matcher {matcher!r} has no setting {', '.join(map(repr, unknown))}; "
+            f"its settings: {', '.join(known)}"
+        )
+    return dataclasses.replace(config or config_class(), **settings)
 
 
 def as_prior(prior) -> MotionPrior | None:

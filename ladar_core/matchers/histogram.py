@@ -36,7 +36,7 @@ import numpy as np
 from ..filters import check_filter_setting, moving_average
 from ..frames import wrap_angle
 from ..scan import Scan
-from .base import Matcher, MatchResult, MotionPrior
+from .base import Matcher, MatchResult, MotionPrior, configured
 from .correlation import gaussian_spectrum, parabolic_offset, soft_circular_histogram
 from .features import LocalGeometry, local_geometry
 
@@ -165,7 +165,7 @@ class HistogramMatcher(Matcher):
     name = "histogram"
 
     def __init__(self, config: HistogramConfig | None = None, **settings):
-        self.config = dataclasses.replace(config or HistogramConfig(), **settings)
+        self.config = configured(HistogramConfig, config, settings, self.name)
         cfg = self.config
         self._angle_bins = round(360.0 / cfg.angle_bin_deg)
         self._distance_bins = round(cfg.window / cfg.distance_bin)

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..open3d_support import import_open3d
 from ..scan import Scan
-from .base import Matcher, MatchResult, MotionPrior
+from .base import Matcher, MatchResult, MotionPrior, configured
 from .features import local_geometry
 
 __all__ = ["IcpConfig", "IcpMatcher"]
@@ -65,8 +65,9 @@ class IcpMatcher(Matcher):
     """
 
     def __init__(self, config: IcpConfig | None = None, **settings):
-        self.config = dataclasses.replace(config or IcpConfig(), **settings)
-        self.name = "icp" if self.config.method == "point_to_plane" else "icp-point"
+        method = settings.get("method", (config or IcpConfig()).method)
+        self.name = "icp" if method == "point_to_plane" else "icp-point"
+        self.config = configured(IcpConfig, config, settings, self.name)
         self._o3d = import_open3d()
         registration = self._o3d.pipelines.registration
         self._estimation = (

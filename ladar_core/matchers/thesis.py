@@ -34,7 +34,7 @@ import numpy as np
 from ..filters import check_filter_setting, moving_average
 from ..frames import rotation_2d, wrap_angle
 from ..scan import Scan
-from .base import Matcher, MatchResult, MotionPrior
+from .base import Matcher, MatchResult, MotionPrior, configured
 from .correlation import circular_correlation, circular_histogram, unique_argmax
 
 __all__ = ["ThesisConfig", "ThesisHistogramMatcher", "segment_angles"]
@@ -136,7 +136,7 @@ class ThesisHistogramMatcher(Matcher):
     min_points = 3
 
     def __init__(self, config: ThesisConfig | None = None, **settings):
-        self.config = dataclasses.replace(config or ThesisConfig(), **settings)
+        self.config = configured(ThesisConfig, config, settings, self.name)
 
     def __repr__(self) -> str:
         return f"ThesisHistogramMatcher({self.config})"
