@@ -373,6 +373,10 @@ class HistogramMatcher(Matcher):
         cos_normal = math.cos(math.radians(cfg.max_normal_angle_deg))
         history = []
         out = {"failure": "", "diagnostics": {}}
+
+        def failed(reason: str) -> dict:
+            return {"failure": reason, "diagnostics": {"refine_history": np.array(history)}}
+
         converged = False
         associated_at = None
         for _ in range(cfg.refine_iterations):
@@ -410,12 +414,10 @@ class HistogramMatcher(Matcher):
             ok = candidate & (dx * dx + dy * dy < gate * gate)
             n_ok = int(np.count_nonzero(ok))
             if n_ok < max(10, cfg.min_inlier_share * n_src):
-                out["failure"] = (
+                return failed(
                     f"point-to-line refinement found {n_ok} correspondences of {n_src} "
                     f"line points (gate {gate:.3f} m)"
                 )
-                out["diagnostics"] = {"refine_history": np.array(history)}
-                return out
             abs_res = np.abs(residual)
             scale = max(1.2533 * float(abs_res[ok].mean()), 1e-4)
             robust = np.where(ok, wm, 0.0) / (1.0 + (residual / (3.0 * scale)) ** 2)
@@ -442,12 +444,10 @@ class HistogramMatcher(Matcher):
         if not converged:
             # Still moving after every iteration: sliding along a weakly constrained direction
             # (a hallway whose few cross features the correspondences lose), not converging.
-            out["failure"] = (
+            return failed(
                 f"point-to-line refinement did not converge in {cfg.refine_iterations} "
                 f"iterations (last step {1e3 * math.hypot(delta[0], delta[1]):.1f} mm)"
             )
-            out["diagnostics"] = {"refine_history": np.array(history)}
-            return out
         sigma2 = float(robust @ residual**2 / max(total, 1e-12))
         schur = hessian[:2, :2] - np.outer(hessian[:2, 2], hessian[2, :2]) / max(
             hessian[2, 2], 1e-12
@@ -481,7 +481,6 @@ class HistogramMatcher(Matcher):
             inlier_share=n_ok / max(n_src, 1),
             diagnostics={
                 "refine_history": np.array(history),
-                "refine_converged": converged,
                 "refine_inliers": n_ok,
                 "refine_sigma": math.sqrt(sigma2),
                 "information_eigenvalues": eigenvalues / max(total, 1e-12),
