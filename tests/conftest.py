@@ -55,6 +55,11 @@ def executed(tmp_path_factory):
     cache: dict[str, dict] = {}
 
     def run(chapter: str) -> dict:
+        source = (ROOT / "book" / f"{chapter}.py").read_text()
+        missing = [n for n in datasets.REGISTRY if n in source or "radish/{name}" in source]
+        missing = [n for n in missing if datasets.find(n) is None]
+        if missing:
+            pytest.skip(f"{chapter} reads {', '.join(missing)}, not found (set LADAR_DATA)")
         if chapter not in cache:
             notebook = out / f"{chapter}.ipynb"
             jupytext.write(jupytext.read(ROOT / "book" / f"{chapter}.py"), notebook)
