@@ -44,8 +44,8 @@ def aces_log(aces_log_path):
 
 @pytest.fixture(scope="session")
 def executed(tmp_path_factory):
-    """Run a chapter once per session (QUICK=True) and return its results JSON; every chapter
-    writes to ``executed.results_dir``."""
+    """Run a chapter (or the front page, ``"index"``, after the chapters it collects) once per
+    session (QUICK=True) and return its results JSON; all write to ``executed.results_dir``."""
     import jupytext
     import papermill
 

@@ -2,31 +2,18 @@
 
 from __future__ import annotations
 
-import jupytext
-import papermill
 import pytest
 from conftest import ROOT
 from test_book import CHAPTERS
 
-from ladar_core.results import STATUSES, read_results, target_refs
+from ladar_core.results import STATUSES, target_refs
 
 
 @pytest.fixture(scope="module")
-def front_page(executed, tmp_path_factory):
+def front_page(executed):
     chapters = {chapter: executed(chapter) for chapter in CHAPTERS}
-    results_dir = executed.results_dir
-    out = tmp_path_factory.mktemp("front")
-    notebook = out / "index.ipynb"
-    jupytext.write(jupytext.read(ROOT / "book" / "index.py"), notebook)
-    papermill.execute_notebook(
-        notebook,
-        out / "index.executed.ipynb",
-        parameters={"QUICK": True, "RESULTS_DIR": str(results_dir)},
-        cwd=str(ROOT / "book"),
-        kernel_name="python3",
-        progress_bar=False,
-    )
-    return chapters, read_results(results_dir, "index")
+    # The front page writes its own results (index.json) beside the chapters' it collects.
+    return chapters, executed("index")
 
 
 @pytest.mark.notebook
