@@ -145,7 +145,13 @@ class Scan:
     @functools.cached_property
     def angular_resolution(self) -> float:
         """Median angle between consecutive beams, radians (NaN for fewer than two beams)."""
-        return float(np.median(np.diff(self.angles))) if len(self) > 1 else math.nan
+        if len(self) < 2:
+            return math.nan
+        steps = np.diff(self.angles)
+        mean_step = (self.angles[-1] - self.angles[0]) / (len(self) - 1)
+        if np.abs(steps - mean_step).max() <= 1e-9 * max(abs(mean_step), 1e-12):
+            return float(mean_step)  # evenly spaced beams (the median, without the sort)
+        return float(np.median(steps))
 
     @functools.cached_property
     def is_full_turn(self) -> bool:

@@ -55,17 +55,24 @@ def soft_circular_histogram(values, period: float, bins: int, weights=None) -> n
     """
     values = np.asarray(values, dtype=float)
     rows = values.reshape(-1, values.shape[-1]) if values.ndim else values.reshape(1, 1)
-    position = np.mod(rows, period) * (bins / period)
+    position = rows * (bins / period)
     lower = np.floor(position)
     frac = position - lower
-    offset = (np.arange(rows.shape[0]) * bins)[:, None]
-    lower = lower.astype(np.intp) % bins
-    upper = (lower + 1) % bins + offset
-    lower += offset
+    # Wrap the bin numbers into [0, bins) in floating point (whole numbers, exact), which is
+    # several times cheaper than np.mod on the positions or on integers.
+    lower -= bins * np.floor(lower / bins)
+    lower_bin = lower.astype(np.intp)
+    upper_bin = lower_bin + 1
+    upper_bin[upper_bin == bins] = 0
+    if rows.shape[0] > 1:
+        offset = (np.arange(rows.shape[0]) * bins)[:, None]
+        lower_bin += offset
+        upper_bin += offset
     w = np.ones_like(frac) if weights is None else np.asarray(weights, float).reshape(rows.shape)
     total = rows.shape[0] * bins
-    hist = np.bincount(lower.ravel(), weights=(w * (1.0 - frac)).ravel(), minlength=total)
-    hist += np.bincount(upper.ravel(), weights=(w * frac).ravel(), minlength=total)
+    upper_weight = w * frac
+    hist = np.bincount(lower_bin.ravel(), weights=(w - upper_weight).ravel(), minlength=total)
+    hist += np.bincount(upper_bin.ravel(), weights=upper_weight.ravel(), minlength=total)
     return hist if values.ndim <= 1 else hist.reshape(rows.shape[0], bins)
 
 
@@ -116,7 +123,8 @@ def unique_argmax(values) -> tuple[int, int]:
 
 def parabolic_offset(left: float, centre: float, right: float) -> float:
     """Sub-bin offset in [-0.5, 0.5] of the vertex of the parabola through three samples."""
+    left, centre, right = float(left), float(centre), float(right)
     denom = left - 2.0 * centre + right
-    if denom >= 0:
+    if not denom < 0:
         return 0.0
-    return float(np.clip(0.5 * (left - right) / denom, -0.5, 0.5))
+    return min(0.5, max(-0.5, 0.5 * (left - right) / denom))

@@ -68,16 +68,21 @@ def split_runs(points: np.ndarray, bearings: np.ndarray, *, gap_factor: float, m
 
 def _steps(points: np.ndarray) -> np.ndarray:
     """Distances between consecutive points, shape (m - 1,)."""
-    return np.hypot(np.diff(points[:, 0]), np.diff(points[:, 1]))
+    d = points[1:] - points[:-1]
+    dx, dy = d[:, 0], d[:, 1]
+    return np.sqrt(dx * dx + dy * dy)
 
 
 def _runs(points, bearings, steps, gap_factor, min_gap) -> np.ndarray:
     if len(points) == 0:
         return np.zeros(0, dtype=np.intp)
-    ranges = np.hypot(points[:, 0], points[:, 1])
+    x, y = points[:, 0], points[:, 1]
+    ranges = np.sqrt(x * x + y * y)
     near = np.minimum(ranges[:-1], ranges[1:])
     limit = np.maximum(min_gap, gap_factor * near * np.abs(np.diff(bearings)))
-    return np.concatenate([[0], np.cumsum(steps > limit)])
+    run = np.zeros(len(points), dtype=np.intp)
+    np.cumsum(steps > limit, out=run[1:])
+    return run
 
 
 def local_geometry(
@@ -130,28 +135,41 @@ def local_geometry(
     # on each side, in the same stretch, within max_extent of arc length. Sums over the ranges
     # come from cumulative sums, so the fits cost O(m) whatever the window.
     index = np.arange(m)
-    arc = np.concatenate([[0.0], np.cumsum(steps)]) + run * (2.0 * max_extent + 1.0)
+    arc = np.zeros(m)
+    np.cumsum(steps, out=arc[1:])
+    arc += run * (2.0 * max_extent + 1.0)
     lo = np.maximum(np.searchsorted(arc, arc - max_extent, side="left"), index - half_window)
     hi = np.minimum(np.searchsorted(arc, arc + max_extent, side="right"), index + half_window + 1)
     count = hi - lo
     x = pts[:, 0] - pts[:, 0].mean()
     y = pts[:, 1] - pts[:, 1].mean()
-    moments = np.empty((5, m + 1))
-    moments[:, 0] = 0.0
-    np.cumsum(np.stack([x, y, x * x, y * y, x * y]), axis=1, out=moments[:, 1:])
-    sx, sy, sxx, syy, sxy = moments[:, hi] - moments[:, lo]
+    moments = np.zeros((5, m + 1))
+    moments[0, 1:] = x
+    moments[1, 1:] = y
+    np.multiply(x, x, out=moments[2, 1:])
+    np.multiply(y, y, out=moments[3, 1:])
+    np.multiply(x, y, out=moments[4, 1:])
+    np.cumsum(moments, axis=1, out=moments)
+    sx, sy, sxx, syy, sxy = np.take(moments, hi, axis=1) - np.take(moments, lo, axis=1)
     cxx = sxx - sx * sx / count
     cyy = syy - sy * sy / count
     cxy = sxy - sx * sy / count
     orientation = 0.5 * np.arctan2(2.0 * cxy, cxx - cyy)
     half_trace = 0.5 * (cxx + cyy)
-    spread = np.hypot(0.5 * (cxx - cyy), cxy)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        linearity = np.where(half_trace > 0, spread / half_trace, 0.0)
+    half_difference = 0.5 * (cxx - cyy)
+    spread = np.sqrt(half_difference * half_difference + cxy * cxy)
+    linearity = np.divide(spread, half_trace, out=np.zeros(m), where=half_trace > 0)
     # Orient each line along the scan order (from its first neighbour to its last).
-    forward = np.cos(orientation) * (x[hi - 1] - x[lo]) + np.sin(orientation) * (y[hi - 1] - y[lo])
-    angle = np.mod(orientation + np.where(forward < 0, math.pi, 0.0), 2.0 * math.pi)
+    cos_o, sin_o = np.cos(orientation), np.sin(orientation)
+    last = hi - 1
+    forward = cos_o * (np.take(x, last) - np.take(x, lo)) + sin_o * (
+        np.take(y, last) - np.take(y, lo)
+    )
+    backward = forward < 0
+    sign = np.where(backward, -1.0, 1.0)
+    angle = orientation + np.where(backward, math.pi, 0.0)
+    angle = np.where(angle < 0.0, angle + 2.0 * math.pi, angle)
     on_line = (count >= min_neighbours) & (linearity >= min_linearity)
     weight = np.where(on_line, np.minimum(linearity, 1.0), 0.0)
-    normal = np.column_stack([-np.sin(angle), np.cos(angle)])
+    normal = np.column_stack([-sign * sin_o, sign * cos_o])
     return LocalGeometry(pts, bearings, angle, normal, weight, run, closed)

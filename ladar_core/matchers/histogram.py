@@ -150,6 +150,18 @@ class _Prepared:
     angle_spectrum: np.ndarray
     folded: np.ndarray
     support: float
+    # What a scan contributes as the reference (its main direction and distance histograms),
+    # computed at its first match as one and kept while it is the keyframe.
+    as_reference: dict = dataclasses.field(default_factory=dict)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class _ReferenceSide:
+    alpha: float
+    axes: np.ndarray
+    weights: np.ndarray
+    histograms: np.ndarray
+    spectra: np.ndarray
 
 
 class HistogramMatcher(Matcher):
@@ -180,6 +192,7 @@ class HistogramMatcher(Matcher):
         )
         shifts = np.arange(self._distance_bins) * cfg.distance_bin
         self._shifts = np.where(shifts >= cfg.window / 2, shifts - cfg.window, shifts)
+        self._across = math.cos(math.radians(90.0 - cfg.across_tolerance_deg))
 
     def __repr__(self) -> str:
         return f"HistogramMatcher({self.config})"
@@ -230,9 +243,10 @@ class HistogramMatcher(Matcher):
                 "the direction histograms share nothing within the rotation window",
                 rotation_correlation=rotation_curve,
             )
-        alpha = self._main_direction(ref)
+        side = self._reference_side(ref)
+        alpha = side.alpha
         translation, axis_info = self._translation(
-            ref, cur, psi, alpha, prior_pose[:2], translation_window, translation_sigma
+            side, cur, psi, prior_pose[:2], translation_window, translation_sigma
         )
         diagnostics = {
             "rotation_correlation": rotation_curve,
@@ -306,41 +320,54 @@ class HistogramMatcher(Matcher):
         alpha = (k + offset) * (math.pi / 2) / n
         return alpha - math.pi / 2 if alpha >= math.pi / 4 else alpha
 
-    def _translation(self, ref, cur, psi, alpha, prior_xy, half_width, sigma):
+    def _reference_side(self, ref: _Prepared) -> _ReferenceSide:
+        """The reference's main direction and distance histograms (cached on the scan)."""
+        side = ref.as_reference.get("side")
+        if side is None:
+            alpha = self._main_direction(ref)
+            ca, sa = math.cos(alpha), math.sin(alpha)
+            axes = np.array([[ca, sa], [-sa, ca]])
+            weights = self._axis_weights(ref.geometry, -alpha)
+            histograms = soft_circular_histogram(
+                axes @ ref.geometry.points.T, self.config.window, self._distance_bins, weights
+            )
+            spectra = np.fft.rfft(histograms, axis=1)
+            side = _ReferenceSide(alpha, axes, weights, histograms, spectra)
+            ref.as_reference["side"] = side
+        return side
+
+    def _axis_weights(self, geometry: LocalGeometry, turn: float) -> np.ndarray:
+        """Weights, shape (2, m), of the points whose wall (turned by ``turn``) runs across the
+        main direction u (first row) and across v (second row).
+
+        A wall across u runs along v: ``|sin(direction + turn)|`` is large; across v, ``|cos|``.
+        Both come from the normals ``(-sin, cos)`` of the directions with one product.
+        """
+        c, s = math.cos(turn), math.sin(turn)
+        trig = np.abs(geometry.normal @ np.array([[-c, s], [s, c]]))
+        return (trig >= self._across).T * geometry.weight
+
+    def _translation(self, side: _ReferenceSide, cur, psi, prior_xy, half_width, sigma):
         """Translation along the main direction (u) and across it (v), both axes at once."""
         cfg = self.config
         c, s = math.cos(psi), math.sin(psi)
-        cur_points = cur.geometry.points @ np.array([[c, s], [-s, c]])
-        ca, sa = math.cos(alpha), math.sin(alpha)
-        axes = np.array([[ca, sa], [-sa, ca]])
-        tolerance = math.cos(math.radians(90.0 - cfg.across_tolerance_deg))
-
-        def across(geometry, turn):
-            # A wall across u runs along v: |sin(direction - alpha)| is large; across v, |cos|.
-            relative_direction = geometry.direction + turn - alpha
-            masks = np.stack(
-                [np.abs(np.sin(relative_direction)), np.abs(np.cos(relative_direction))]
-            )
-            return geometry.weight * (masks >= tolerance)
-
-        w_ref, w_cur = across(ref.geometry, 0.0), across(cur.geometry, psi)
+        # The current points turned by psi, then onto the reference's main axes.
+        onto_axes = side.axes @ np.array([[c, -s], [s, c]])
+        w_cur = self._axis_weights(cur.geometry, psi - side.alpha)
         n = self._distance_bins
-        h_ref = soft_circular_histogram(axes @ ref.geometry.points.T, cfg.window, n, w_ref)
-        h_cur = soft_circular_histogram(axes @ cur_points.T, cfg.window, n, w_cur)
-        spectrum = np.fft.rfft(h_ref, axis=1) * np.conj(np.fft.rfft(h_cur, axis=1))
+        h_cur = soft_circular_histogram(onto_axes @ cur.geometry.points.T, cfg.window, n, w_cur)
+        spectrum = side.spectra * np.conj(np.fft.rfft(h_cur, axis=1))
         curves = np.fft.irfft(spectrum * self._distance_kernel, n, axis=1)
-        support = np.minimum(w_ref.sum(axis=1), w_cur.sum(axis=1))
-        expected = axes @ prior_xy
-        deviation = (
-            np.mod(self._shifts[None, :] - expected[:, None] + cfg.window / 2, cfg.window)
-            - cfg.window / 2
-        )
+        support = np.minimum(side.weights.sum(axis=1), w_cur.sum(axis=1))
+        expected = side.axes @ prior_xy
+        offset_from_prior = self._shifts[None, :] - expected[:, None]
+        deviation = offset_from_prior - cfg.window * np.floor(offset_from_prior / cfg.window + 0.5)
         weighted = _prior_weighted(curves, deviation, sigma)
         best = np.argmax(np.where(np.abs(deviation) <= half_width, weighted, -np.inf), axis=1)
         aligned = np.zeros(2)
         info: dict = {"degenerate_aligned": [False, False]}
         for i, label in enumerate("uv"):
-            info[f"{label}_histograms"] = (h_ref[i], h_cur[i])
+            info[f"{label}_histograms"] = (side.histograms[i], h_cur[i])
             info[f"{label}_correlation"] = curves[i]
             info[f"{label}_support"] = float(support[i])
             if support[i] < cfg.min_axis_support:
@@ -351,7 +378,7 @@ class HistogramMatcher(Matcher):
             offset = parabolic_offset(curve[(k - 1) % n], curve[k], curve[(k + 1) % n])
             aligned[i] = expected[i] + deviation[i, k] + offset * cfg.distance_bin
         info["aligned_translation"] = aligned
-        translation = axes.T @ aligned
+        translation = side.axes.T @ aligned
         return translation, info
 
     def _refine(self, ref: _Prepared, cur: _Prepared, seed: np.ndarray, prior_pose: np.ndarray):
@@ -367,10 +394,15 @@ class HistogramMatcher(Matcher):
         rw = geo_r.weight
         n_src = sx.size
         bearings = geo_r.bearings
-        m = bearings.size
+        neighbours = ref.as_reference.get("neighbours")
+        if neighbours is None:
+            neighbours = _bearing_neighbours(bearings, geo_r.closed)
+            ref.as_reference["neighbours"] = neighbours
         pose = seed.copy()
         gate = cfg.refine_gate
         cos_normal = math.cos(math.radians(cfg.max_normal_angle_deg))
+        min_inliers = max(10, cfg.min_inlier_share * n_src)
+        jacobian = np.empty((3, n_src))
         history = []
         out = {"failure": "", "diagnostics": {}}
 
@@ -395,17 +427,10 @@ class HistogramMatcher(Matcher):
                 # around the moved point's bearing). Kept while the pose moves by less than
                 # 5 mm and 0.06 deg from where they were found.
                 associated_at = pose.copy()
-                bearing = np.arctan2(my, mx)
-                if geo_r.closed:
-                    bearing = bearings[0] + np.mod(bearing - bearings[0], TWO_PI)
-                j = np.searchsorted(bearings, bearing)
-                lo = np.clip(j - 1, 0, m - 1)
-                hi = j % m if geo_r.closed else np.minimum(j, m - 1)
-                gap_hi = np.mod(bearings[hi] - bearing, TWO_PI)
-                gap_lo = np.mod(bearing - bearings[lo], TWO_PI)
-                match = np.where(gap_hi < gap_lo, hi, lo)
+                match = _nearest_in_bearing(np.arctan2(my, mx), bearings, neighbours)
                 tx, ty = rx[match], ry[match]
-                nx, ny = rnx[match], rny[match]
+                jacobian[0], jacobian[1] = rnx[match], rny[match]
+                nx, ny = jacobian[0], jacobian[1]
                 wm = rw[match]
                 normal_agreement = np.abs(nx * (c * snx - s * sny) + ny * (s * snx + c * sny))
                 candidate = (wm > 0) & (normal_agreement >= cos_normal)
@@ -413,29 +438,24 @@ class HistogramMatcher(Matcher):
             residual = nx * dx + ny * dy
             ok = candidate & (dx * dx + dy * dy < gate * gate)
             n_ok = int(np.count_nonzero(ok))
-            if n_ok < max(10, cfg.min_inlier_share * n_src):
+            if n_ok < min_inliers:
                 return failed(
                     f"point-to-line refinement found {n_ok} correspondences of {n_src} "
                     f"line points (gate {gate:.3f} m)"
                 )
+            inlier = ok.astype(float)
             abs_res = np.abs(residual)
-            scale = max(1.2533 * float(abs_res[ok].mean()), 1e-4)
-            robust = np.where(ok, wm, 0.0) / (1.0 + (residual / (3.0 * scale)) ** 2)
-            k = nx * -qy + ny * qx
-            wx, wy, wk = robust * nx, robust * ny, robust * k
-            hessian = np.array(
-                [
-                    [wx @ nx, wx @ ny, wx @ k],
-                    [wy @ nx, wy @ ny, wy @ k],
-                    [wk @ nx, wk @ ny, wk @ k],
-                ]
-            )
-            gradient = np.array([wx @ residual, wy @ residual, wk @ residual])
+            scale = max(1.2533 * float(abs_res @ inlier) / n_ok, 1e-4)
+            scaled = residual / (3.0 * scale)
+            robust = inlier * wm / (1.0 + scaled * scaled)
+            np.subtract(ny * qx, nx * qy, out=jacobian[2])
+            weighted = jacobian * robust
+            hessian = weighted @ jacobian.T
+            gradient = weighted @ residual
             total = float(robust.sum())
-            damping = 1e-6 * total * np.diag([1.0, 1.0, 0.0])
-            delta = -np.linalg.solve(hessian + damping, gradient)
+            delta = -_solve_3x3(hessian + 1e-6 * total * _TRANSLATION_DAMPING, gradient)
             pose = pose + delta
-            pose[2] = wrap_angle(pose[2])
+            pose[2] = (pose[2] + math.pi) % TWO_PI - math.pi
             history.append(pose.copy())
             gate = max(cfg.min_gate, min(gate, 6.0 * scale + 0.01))
             if math.hypot(delta[0], delta[1]) < 3e-4 and abs(delta[2]) < 3e-5:
@@ -448,11 +468,11 @@ class HistogramMatcher(Matcher):
                 f"point-to-line refinement did not converge in {cfg.refine_iterations} "
                 f"iterations (last step {1e3 * math.hypot(delta[0], delta[1]):.1f} mm)"
             )
-        sigma2 = float(robust @ residual**2 / max(total, 1e-12))
+        sigma2 = float(robust @ (residual * residual) / max(total, 1e-12))
         schur = hessian[:2, :2] - np.outer(hessian[:2, 2], hessian[2, :2]) / max(
             hessian[2, 2], 1e-12
         )
-        eigenvalues, eigenvectors = np.linalg.eigh(schur)
+        eigenvalues, eigenvectors = _eigh_2x2(schur)
         # A direction is unconstrained when its information is a negligible share of the total
         # and no correspondence faces it: the slight tilt of noisy normals along a hallway's
         # walls adds up to a little information that is noise, not a measurement.
@@ -488,6 +508,71 @@ class HistogramMatcher(Matcher):
             },
         )
         return out
+
+
+_TRANSLATION_DAMPING = np.diag([1.0, 1.0, 0.0])
+
+
+def _solve_3x3(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Solve a symmetric 3 x 3 system with a positive diagonal (Gauss-Newton's normal equations)
+    by Cramer's rule on its unit-diagonal scaling; several times cheaper than a LAPACK call at
+    this size. Falls back to :func:`numpy.linalg.solve` when the diagonal is not positive."""
+    (a, b, c), (_, e, f), (_, _, i) = matrix.tolist()
+    if not (a > 0 and e > 0 and i > 0):
+        return np.linalg.solve(matrix, rhs)
+    da, de, di = 1.0 / math.sqrt(a), 1.0 / math.sqrt(e), 1.0 / math.sqrt(i)
+    b, c, f = b * da * de, c * da * di, f * de * di
+    g0, g1, g2 = float(rhs[0]) * da, float(rhs[1]) * de, float(rhs[2]) * di
+    m00, m01, m02 = 1.0 - f * f, c * f - b, b * f - c  # cofactors of the scaled matrix
+    m11, m12, m22 = 1.0 - c * c, b * c - f, 1.0 - b * b
+    det = m00 + b * m01 + c * m02
+    if not abs(det) > 1e-15:
+        return np.linalg.solve(matrix, rhs)
+    return np.array(
+        [
+            da * (m00 * g0 + m01 * g1 + m02 * g2) / det,
+            de * (m01 * g0 + m11 * g1 + m12 * g2) / det,
+            di * (m02 * g0 + m12 * g1 + m22 * g2) / det,
+        ]
+    )
+
+
+def _eigh_2x2(matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues (ascending) and unit eigenvectors (columns) of a symmetric 2 x 2 matrix, as
+    :func:`numpy.linalg.eigh` gives them (up to the vectors' signs), in closed form."""
+    (a, b), (_, c) = matrix.tolist()
+    mean, radius = 0.5 * (a + c), math.hypot(0.5 * (a - c), b)
+    theta = 0.5 * math.atan2(2.0 * b, a - c)  # direction of the larger eigenvalue
+    ct, st = math.cos(theta), math.sin(theta)
+    return np.array([mean - radius, mean + radius]), np.array([[-st, ct], [ct, st]])
+
+
+def _bearing_neighbours(bearings: np.ndarray, closed: bool):
+    """For each slot ``j`` of ``searchsorted(bearings, b)``: the bearings just above and below
+    and their beam indices, shape (m + 1,) each (a closed scan wraps round; an open one ends)."""
+    m = bearings.size
+    above, below = np.empty(m + 1), np.empty(m + 1)
+    above[:m], below[1:] = bearings, bearings
+    above_index, below_index = np.empty(m + 1, np.intp), np.empty(m + 1, np.intp)
+    above_index[:m] = below_index[1:] = np.arange(m)
+    if closed:
+        above[m], above_index[m] = bearings[0] + TWO_PI, 0
+        below[0], below_index[0] = bearings[-1] - TWO_PI, m - 1
+    else:
+        above[m], above_index[m] = np.inf, m - 1
+        below[0], below_index[0] = -np.inf, 0
+    return (above, above_index), (below, below_index), closed
+
+
+def _nearest_in_bearing(bearing: np.ndarray, bearings: np.ndarray, neighbours) -> np.ndarray:
+    """Index of the beam of ``bearings`` nearest to each ``bearing`` (radians, from arctan2)."""
+    (above, above_index), (below, below_index), closed = neighbours
+    if closed:  # into [bearings[0], bearings[0] + 2 pi)
+        bearing = np.where(bearing < bearings[0], bearing + TWO_PI, bearing)
+        bearing = np.where(bearing >= bearings[0] + TWO_PI, bearing - TWO_PI, bearing)
+    slot = np.searchsorted(bearings, bearing)
+    upper = np.take(above, slot) - bearing < bearing - np.take(below, slot)
+    return np.where(upper, np.take(above_index, slot), np.take(below_index, slot))
 
 
 def _prior_weighted(curve: np.ndarray, deviation: np.ndarray, sigma: float) -> np.ndarray:
