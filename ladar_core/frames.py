@@ -22,7 +22,11 @@ broadcast.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+TWO_PI = 2.0 * math.pi
 
 __all__ = [
     "beam_end_points_nav",
@@ -79,9 +83,16 @@ def check_poses(poses, name="pose"):
     arr = np.asarray(poses, dtype=float)
     if arr.ndim == 0 or arr.shape[-1] != 3:
         raise ValueError(f"Expected {name} with shape (..., 3) as (x, y, psi), got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    finite = all(map(math.isfinite, arr.tolist())) if arr.ndim == 1 else np.isfinite(arr).all()
+    if not finite:
         raise ValueError(f"Expected finite {name}, got non-finite values")
     return arr
+
+
+def _wrap_scalar(angle: float) -> float:
+    """:func:`wrap_angle` of one float, without numpy's per-call cost."""
+    wrapped = (angle + math.pi) % TWO_PI - math.pi
+    return -math.pi if wrapped >= math.pi else wrapped
 
 
 def rotation_2d(psi):
@@ -98,6 +109,9 @@ def rotation_2d(psi):
         ``[[cos, -sin], [sin, cos]]``: rotates body-frame vectors into the navigation frame.
     """
     psi = np.asarray(psi, dtype=float)
+    if psi.ndim == 0:
+        c, s = math.cos(psi), math.sin(psi)
+        return np.array([[c, -s], [s, c]])
     c, s = np.cos(psi), np.sin(psi)
     return np.stack([np.stack([c, -s], axis=-1), np.stack([s, c], axis=-1)], axis=-2)
 
@@ -115,6 +129,10 @@ def compose(a_from_b, b_from_c):
     """
     a = check_poses(a_from_b, "a_from_b")
     b = check_poses(b_from_c, "b_from_c")
+    if a.ndim == 1 and b.ndim == 1:  # one pose each: the odometry loop's case, in plain floats
+        (ax, ay, ap), (bx, by, bp) = a.tolist(), b.tolist()
+        c, s = math.cos(ap), math.sin(ap)
+        return np.array([ax + c * bx - s * by, ay + s * bx + c * by, _wrap_scalar(ap + bp)])
     c, s = np.cos(a[..., 2]), np.sin(a[..., 2])
     x = a[..., 0] + c * b[..., 0] - s * b[..., 1]
     y = a[..., 1] + s * b[..., 0] + c * b[..., 1]
@@ -134,6 +152,10 @@ def inverse(a_from_b):
     numpy.ndarray, shape (..., 3)
     """
     p = check_poses(a_from_b, "a_from_b")
+    if p.ndim == 1:
+        x, y, psi = p.tolist()
+        c, s = math.cos(psi), math.sin(psi)
+        return np.array([-c * x - s * y, s * x - c * y, _wrap_scalar(-psi)])
     c, s = np.cos(p[..., 2]), np.sin(p[..., 2])
     x = -c * p[..., 0] - s * p[..., 1]
     y = s * p[..., 0] - c * p[..., 1]

@@ -193,7 +193,10 @@ class Scan:
             r, a = r[self.valid], a[self.valid]
         else:
             r = np.where(self.valid, r, np.nan)
-        return np.column_stack([r * np.cos(a), r * np.sin(a)])
+        points = np.empty((r.size, 2))
+        np.multiply(r, np.cos(a), out=points[:, 0])
+        np.multiply(r, np.sin(a), out=points[:, 1])
+        return points
 
     def with_ranges(self, ranges) -> Scan:
         """A copy with other ranges and the same geometry."""

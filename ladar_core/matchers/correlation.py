@@ -19,19 +19,27 @@ def circular_histogram(values, period: float, bins: int, weights=None) -> np.nda
 
     Parameters
     ----------
-    values : array_like, shape (m,)
+    values : array_like, shape (m,) or (rows, m)
+        Several rows give one histogram each, computed together.
     period : float
         The histogram covers ``[0, period)``; values wrap around.
     bins : int
-    weights : array_like, shape (m,), optional
+    weights : array_like, same shape as ``values``, optional
 
     Returns
     -------
-    numpy.ndarray, shape (bins,)
+    numpy.ndarray, shape (bins,) or (rows, bins)
     """
+    values = np.asarray(values, dtype=float)
     index = np.floor(np.mod(values, period) * (bins / period)).astype(np.intp)
     np.minimum(index, bins - 1, out=index)
-    return np.bincount(index, weights=weights, minlength=bins).astype(float)
+    if values.ndim <= 1:
+        return np.bincount(index.ravel(), weights=weights, minlength=bins).astype(float)
+    rows = values.shape[0]
+    index += (np.arange(rows) * bins)[:, None]
+    w = None if weights is None else np.asarray(weights, float).ravel()
+    hist = np.bincount(index.ravel(), weights=w, minlength=rows * bins).astype(float)
+    return hist.reshape(rows, bins)
 
 
 def soft_circular_histogram(values, period: float, bins: int, weights=None) -> np.ndarray:

@@ -73,11 +73,12 @@ def _steps(points: np.ndarray) -> np.ndarray:
     return np.sqrt(dx * dx + dy * dy)
 
 
-def _runs(points, bearings, steps, gap_factor, min_gap) -> np.ndarray:
+def _runs(points, bearings, steps, gap_factor, min_gap, ranges=None) -> np.ndarray:
     if len(points) == 0:
         return np.zeros(0, dtype=np.intp)
-    x, y = points[:, 0], points[:, 1]
-    ranges = np.sqrt(x * x + y * y)
+    if ranges is None:
+        x, y = points[:, 0], points[:, 1]
+        ranges = np.sqrt(x * x + y * y)
     near = np.minimum(ranges[:-1], ranges[1:])
     limit = np.maximum(min_gap, gap_factor * near * np.abs(np.diff(bearings)))
     run = np.zeros(len(points), dtype=np.intp)
@@ -127,7 +128,8 @@ def local_geometry(
     m = len(pts)
     closed = scan.is_full_turn
     steps = _steps(pts)
-    run = _runs(pts, bearings, steps, gap_factor, min_gap)
+    ranges = scan.ranges[valid] if points is None else None
+    run = _runs(pts, bearings, steps, gap_factor, min_gap, ranges)
     if m == 0:
         empty = np.zeros(0)
         return LocalGeometry(pts, bearings, empty, np.zeros((0, 2)), empty, run, closed)

@@ -34,7 +34,6 @@ import math
 import numpy as np
 
 from ..filters import check_filter_setting, moving_average
-from ..frames import wrap_angle
 from ..scan import Scan
 from .base import Matcher, MatchResult, MotionPrior, configured
 from .correlation import gaussian_spectrum, parabolic_offset, soft_circular_histogram
@@ -293,20 +292,27 @@ class HistogramMatcher(Matcher):
         spectrum = ref.angle_spectrum * np.conj(cur.angle_spectrum) * self._angle_kernel
         curve = np.fft.irfft(spectrum, n)
         reach = min(int(half_width / bin_width), n // 2)
-        window = (round(centre / bin_width) + np.arange(-reach, reach + 1)) % n
-        values = curve[window]
-        best = int(
-            np.argmax(_prior_weighted(values, (np.arange(values.size) - reach) * bin_width, sigma))
-        )
-        k = int(window[best])
-        if not curve[k] > 1e-9 * max(ref.support, 1.0):
+        start = round(centre / bin_width) - reach
+        values = np.take(curve, np.arange(start, start + 2 * reach + 1), mode="wrap")
+        if math.isfinite(sigma):
+            values_for_peak = _prior_weighted(
+                values, (np.arange(values.size) - reach) * bin_width, sigma
+            )
+        else:
+            values_for_peak = values
+        best = int(np.argmax(values_for_peak))
+        k = (start + best) % n
+        peak = float(curve[k])
+        if not peak > 1e-9 * max(ref.support, 1.0):
             return None, curve, 0.0
-        offset = parabolic_offset(curve[(k - 1) % n], curve[k], curve[(k + 1) % n])
-        psi = wrap_angle((k + offset) * bin_width)
+        offset = parabolic_offset(curve[(k - 1) % n], peak, curve[(k + 1) % n])
+        psi = ((k + offset) * bin_width + math.pi) % TWO_PI - math.pi
         lobe = round(math.radians(4.0 * cfg.angle_smoothing_deg + 1.0) / bin_width)
-        away = np.abs(np.arange(values.size) - best) > lobe
-        second = float(values[away].max()) if np.any(away) else 0.0
-        distinctness = float(np.clip(1.0 - max(second, 0.0) / curve[k], 0.0, 1.0))
+        outside = [
+            part for part in (values[: max(best - lobe, 0)], values[best + lobe + 1 :]) if part.size
+        ]
+        second = max(float(part.max()) for part in outside) if outside else 0.0
+        distinctness = min(1.0, max(0.0, 1.0 - max(second, 0.0) / peak))
         return psi, curve, distinctness
 
     def _main_direction(self, ref: _Prepared) -> float:

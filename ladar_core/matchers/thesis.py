@@ -35,7 +35,7 @@ from ..filters import check_filter_setting, moving_average
 from ..frames import rotation_2d, wrap_angle
 from ..scan import Scan
 from .base import Matcher, MatchResult, MotionPrior, configured
-from .correlation import circular_correlation, circular_histogram, unique_argmax
+from .correlation import circular_histogram, unique_argmax
 
 __all__ = ["ThesisConfig", "ThesisHistogramMatcher", "segment_angles"]
 
@@ -115,7 +115,8 @@ def segment_angles(points: np.ndarray, *, closed: bool) -> np.ndarray:
     """
     nxt = np.roll(points, -1, axis=0) if closed else points[1:]
     d = nxt - points[: len(nxt)]
-    return np.mod(np.arctan2(d[:, 1], d[:, 0]), 2.0 * math.pi)
+    angle = np.arctan2(d[:, 1], d[:, 0])
+    return np.where(angle < 0.0, angle + 2.0 * math.pi, angle)
 
 
 def _closes_turn(scan: Scan) -> bool:
@@ -137,29 +138,34 @@ class ThesisHistogramMatcher(Matcher):
 
     def __init__(self, config: ThesisConfig | None = None, **settings):
         self.config = configured(ThesisConfig, config, settings, self.name)
+        cfg = self.config
+        self._outside_bound = None  # rotation bins beyond max_rotation_deg
+        if cfg.max_rotation_deg < 180.0:
+            n = cfg.angle_bins
+            offset = (np.arange(n) + n // 2) % n - n // 2  # signed rotation of each bin, bins
+            self._outside_bound = np.abs(offset) * cfg.angle_bin_deg > cfg.max_rotation_deg + 1e-9
 
     def __repr__(self) -> str:
         return f"ThesisHistogramMatcher({self.config})"
 
-    def prepare(self, scan: Scan) -> tuple[np.ndarray, np.ndarray]:
-        """Filtered points and their angle histogram."""
+    def prepare(self, scan: Scan) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Filtered points, their angle histogram and its spectrum (for the correlation)."""
         closed = _closes_turn(scan)
         pts = moving_average(scan.points(), self.config.filter_setting, closed=closed)
         angles = segment_angles(pts, closed=closed)
-        return pts, circular_histogram(angles, 2.0 * math.pi, self.config.angle_bins)
+        hist = circular_histogram(angles, 2.0 * math.pi, self.config.angle_bins)
+        return pts, hist, np.fft.rfft(hist)
 
     def match_points(self, reference: Scan, current: Scan, prior: MotionPrior | None):
         cfg = self.config
-        p1, h1 = self.prepared(reference)
-        p2, h2 = self.prepared(current)
-        # Integer counts correlate to integers; rounding makes ties exact.
-        rotation_curve = np.rint(circular_correlation(h1, h2))
+        p1, h1, s1 = self.prepared(reference)
+        p2, h2, s2 = self.prepared(current)
+        # The circular correlation (as correlation.circular_correlation) from the spectra kept
+        # with the scans. Integer counts correlate to integers; rounding makes ties exact.
+        rotation_curve = np.rint(np.fft.irfft(s1 * np.conj(s2), h1.size))
         searched = rotation_curve
-        if cfg.max_rotation_deg < 180.0:
-            n = cfg.angle_bins
-            offset = (np.arange(n) + n // 2) % n - n // 2  # signed rotation of each bin, bins
-            outside = np.abs(offset) * cfg.angle_bin_deg > cfg.max_rotation_deg + 1e-9
-            searched = np.where(outside, -1.0, rotation_curve)  # counts are >= 0
+        if self._outside_bound is not None:
+            searched = np.where(self._outside_bound, -1.0, rotation_curve)  # counts are >= 0
         k, ties = unique_argmax(searched)
         diagnostics = {
             "angle_histograms": (h1, h2),
@@ -183,12 +189,16 @@ class ThesisHistogramMatcher(Matcher):
             theta=theta, folded_histogram=folded, alpha=alpha, aligned_points=(q1, q2)
         )
         shifts = []
+        n_dist = cfg.distance_bins
+        # Rows: the distances along x and along y, both histograms and correlations at once.
+        h_ref = circular_histogram(q1.T, cfg.window, n_dist)
+        h_cur = circular_histogram(q2.T, cfg.window, n_dist)
+        spectra = np.fft.rfft(h_ref, axis=1) * np.conj(np.fft.rfft(h_cur, axis=1))
+        curves = np.rint(np.fft.irfft(spectra, n_dist, axis=1))
         for axis, label in ((0, "x"), (1, "y")):
-            hr = circular_histogram(q1[:, axis], cfg.window, cfg.distance_bins)
-            hc = circular_histogram(q2[:, axis], cfg.window, cfg.distance_bins)
-            curve = np.rint(circular_correlation(hr, hc))
+            curve = curves[axis]
             kd, ties = unique_argmax(curve)
-            diagnostics[f"{label}_histograms"] = (hr, hc)
+            diagnostics[f"{label}_histograms"] = (h_ref[axis], h_cur[axis])
             diagnostics[f"{label}_correlation"] = curve
             if ties > 1:
                 return MatchResult.failure(
@@ -201,11 +211,9 @@ class ThesisHistogramMatcher(Matcher):
         diagnostics["aligned_translation"] = aligned_translation
         # Quality: how far the peak stands above the best rival outside its own lobe (1 deg).
         lobe = round(1.0 / cfg.angle_bin_deg)
-        distance = np.abs(
-            (np.arange(rotation_curve.size) - k + cfg.angle_bins // 2) % cfg.angle_bins
-            - cfg.angle_bins // 2
-        )
-        second = searched[distance > lobe].max()
+        rivals = searched.copy()
+        rivals[np.arange(k - lobe, k + lobe + 1) % rivals.size] = -np.inf
+        second = rivals.max()
         quality = (
             float(1.0 - max(second, 0.0) / rotation_curve[k]) if rotation_curve[k] > 0 else 0.0
         )
