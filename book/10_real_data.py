@@ -45,9 +45,11 @@ QUICK = False
 QUICK_SCANS = 1200
 MAP_POINTS = 60000
 RATES_HZ = (5.0, 1.0)
+WORKERS = 2  # odometry runs side by side, one per process
 RESULTS_DIR = "../build/full/results"
 
 # %%
+import concurrent.futures
 import dataclasses
 import itertools
 import math
@@ -281,21 +283,50 @@ print(
 # before with filter 15, the thesis's best setting on real data; the improved histogram matcher
 # (the default of `ladar odometry`) and the others use the package's odometry defaults: a
 # constant-velocity prior, keyframes held while they still match.
+#
+# The runs are independent and give the same numbers in whichever process they run (Open3D's
+# ICP differs in its last digits from one run to the next, in any process: it sums over
+# threads). They run two at a time, one in each of `WORKERS` worker processes forked from this
+# one (so that they share the logs read above), the longest log first, and the runs at other
+# rates of the section "Rates chosen by time stamps" last. Each run is timed inside its worker:
+# the seconds and scans per second below are those of one run on one core, with another run
+# beside it on the other core.
+
 
 # %%
-runs = {name: {} for name in LOGS}
-for name, log in logs.items():
-    scans = log.scans[: n_used[name]]
-    for key, (_, settings, config) in CONFIGS.items():
-        matcher = make_matcher(key, **settings)
-        started, cpu_started = time.perf_counter(), time.process_time()
-        result = run_odometry(scans, matcher, config)
-        seconds = time.perf_counter() - started
-        cpu = time.process_time() - cpu_started
-        runs[name][key] = {"result": result, "seconds": seconds, "cpu_seconds": cpu}
+def timed_run(name: str, key: str, rate: float | None = None) -> dict:
+    """One odometry run of ``CONFIGS[key]`` on the scans used of log ``name`` (at ``rate`` Hz if
+    given), with the wall-clock and processor seconds of ``run_odometry`` in this process.
+
+    The matches' diagnostics (correlation curves and the like, tens of MB per thousand scans)
+    are dropped before the result goes back to the parent process; nothing below reads them.
+    """
+    _, settings, config = CONFIGS[key]
+    if rate is not None:
+        config = dataclasses.replace(config, rate=rate)
+    matcher = make_matcher(key, **settings)
+    started, cpu_started = time.perf_counter(), time.process_time()
+    result = run_odometry(logs[name].scans[: n_used[name]], matcher, config)
+    seconds = time.perf_counter() - started
+    cpu = time.process_time() - cpu_started
+    matches = tuple(
+        None if m is None else dataclasses.replace(m, diagnostics={}) for m in result.results
+    )
+    result = dataclasses.replace(result, results=matches)
+    return {"result": result, "seconds": seconds, "cpu_seconds": cpu}
+
+
+jobs = sorted(((name, key, None) for name in LOGS for key in CONFIGS), key=lambda j: -n_used[j[0]])
+jobs += [("intel", DEFAULT, rate) for rate in RATES_HZ]  # fewer scans matched: last
+pool = concurrent.futures.ProcessPoolExecutor(WORKERS)
+futures = {job: pool.submit(timed_run, *job) for job in jobs}
+runs = {name: {key: futures[name, key, None].result() for key in CONFIGS} for name in LOGS}
+for name in LOGS:
+    for key, run in runs[name].items():
+        result, seconds, n = run["result"], run["seconds"], n_used[name]
         print(
-            f"{LOGS[name]:<19} {key:<10} {len(scans)} scans in {seconds:5.1f} s "
-            f"({len(scans) / seconds:5.0f} scans/s), {result.n_unusable} unusable matches"
+            f"{LOGS[name]:<19} {key:<10} {n} scans in {seconds:5.1f} s "
+            f"({n / seconds:5.0f} scans/s), {result.n_unusable} unusable matches"
         )
 
 # %% [markdown]
@@ -305,7 +336,9 @@ for name, log in logs.items():
 # 10 s), as mean ± σ of the translational (m) and rotational (deg) error. Kümmerle's "scan
 # matching" row is the published anchor (the data README gives its translational numbers only);
 # the wheel-odometry rows score the `x y θ` fields of the logs' own `FLASER` lines with the same
-# code, which reproduces the README's numbers for the whole logs (tests/test_metrics.py).
+# code, which reproduces the README's numbers for the whole logs (tests/test_metrics.py). The
+# scans/s column is each run's own speed on one core, measured in its worker process while
+# another run used the other core.
 
 # %%
 errors = {name: {} for name in LOGS}
@@ -599,10 +632,11 @@ plt.show()
 # ## Throughput
 #
 # The goal: the whole Intel log processed at 500 scans per second or more, with the default
-# matcher, in one process (wall-clock time of `run_odometry`, reading excluded). The machine
-# that builds the book may be busy with other work, which stretches the wall-clock time and not
-# the processor time the process itself used; both are given. The thesis's MATLAB did "not
-# quite" reach the scanner's 10 Hz with its 0.1° and 1 cm bins.
+# matcher, in one process (wall-clock time of `run_odometry`, reading excluded). The run above
+# was timed in its worker process, on one core, while another run used the other core. The
+# machine that builds the book may be busy with other work, which stretches the wall-clock time
+# and not the processor time the process itself used; both are given. The thesis's MATLAB did
+# "not quite" reach the scanner's 10 Hz with its 0.1° and 1 cm bins.
 
 # %%
 intel_default = results["relations"]["intel"][DEFAULT]
@@ -633,20 +667,16 @@ print(
 # interval) have passed since the last one, and a step back in time never counts. Intel, whose
 # stamps come in bursts, is the stress case. The estimate is scored twice: on the relations
 # between two used scans only, and on all relations with every scan's pose interpolated between
-# the used ones (what `ladar odometry --rate` writes).
+# the used ones (what `ladar odometry --rate` writes). The runs at the lower rates
+# (`RATES_HZ`) were started on the worker processes with the others, above.
 
 # %%
 intel_scans = intel.scans[: n_used["intel"]]
-label, settings, base = CONFIGS[DEFAULT]
+label = CONFIGS[DEFAULT][0]
 rate_rows = {}
 results["rates"] = {}
-full_rate = runs["intel"][DEFAULT]["result"]
 for rate in (None, *RATES_HZ):
-    if rate is None:
-        result = full_rate
-    else:
-        config = dataclasses.replace(base, rate=rate)
-        result = run_odometry(intel_scans, make_matcher(DEFAULT, **settings), config)
+    result = futures["intel", DEFAULT, rate].result()["result"]
     used = relation_errors(result.times, result.poses, relations["intel"]).within(SHORT_SPAN)
     every = relation_errors(
         intel_scans.times, result.poses_at_all_scans(len(intel_scans)), relations["intel"]
@@ -672,6 +702,7 @@ for rate in (None, *RATES_HZ):
         f"{every.summary()['translation_mean_m']:.4f} / "
         f"{every.summary()['rotation_mean_deg']:.3f} ({len(every)})",
     ]
+pool.shutdown()
 rate_table = pd.DataFrame(
     rate_rows,
     index=[
