@@ -157,6 +157,7 @@ def _intel_pairs(n_pairs: int):
 
 
 def _time_pairs(matcher, pairs):
+    """Median seconds per pair, each matched from scratch (both scans prepared in the timing)."""
     seconds, results = [], []
     for reference, current in pairs:
         matcher.clear_cache()
@@ -164,6 +165,18 @@ def _time_pairs(matcher, pairs):
         results.append(matcher.match(reference, current))
         seconds.append(time.perf_counter() - start)
     return float(np.median(seconds)), results
+
+
+def _time_sequence(matcher, pairs) -> float:
+    """Median seconds per pair of consecutive pairs matched in order, as odometry does: each
+    scan is prepared once, as the current scan, and reused as the next pair's reference."""
+    matcher.clear_cache()
+    seconds = []
+    for reference, current in pairs:
+        start = time.perf_counter()
+        matcher.match(reference, current)
+        seconds.append(time.perf_counter() - start)
+    return float(np.median(seconds[1:]))
 
 
 def bench_lines(quick: bool) -> dict:
@@ -211,6 +224,7 @@ def bench_matchers(quick: bool) -> dict:
         rotation = np.degrees(np.abs(wrap_angle(error[:, 2][usable])))
         row = {
             "sim_median_ms": 1e3 * sim_s,
+            "sim_sequence_median_ms": 1e3 * _time_sequence(matcher, sim_pairs),
             "sim_unusable": int((~usable).sum()),
             "sim_translation_error_mm_median": 1e3 * float(np.median(translation)),
             "sim_translation_error_mm_p95": 1e3 * float(np.percentile(translation, 95)),
@@ -229,7 +243,8 @@ def bench_matchers(quick: bool) -> dict:
             row["intel_ratio_to_icp"] = row["intel_median_ms"] / icp["intel_median_ms"]
     return {
         "case": f"match {len(sim_pairs)} simulated pairs (360 deg, 0.5 deg, 2 cm) and "
-        f"{len(intel)} Intel pairs (180 deg, 1 deg), per pair from scratch",
+        f"{len(intel)} Intel pairs (180 deg, 1 deg), per pair from scratch (in seq: consecutive "
+        "pairs in order, each scan prepared once, as in odometry)",
         "pairs": {"simulated": len(sim_pairs), "intel": len(intel)},
         "matchers": rows,
         "goals": {"thesis_ms": 0.5, "histogram_ms": 1.0, "speedup_over_icp": 3.0},
@@ -239,12 +254,13 @@ def bench_matchers(quick: bool) -> dict:
 def _print_matchers(case: dict) -> None:
     print(case["case"])
     print(
-        f"  {'matcher':<26} {'sim ms':>7} {'x ICP':>6} {'Intel ms':>9} {'x ICP':>6} "
+        f"  {'matcher':<26} {'sim ms':>7} {'x ICP':>6} {'in seq':>7} {'Intel ms':>9} {'x ICP':>6} "
         f"{'err mm':>7} {'p95 mm':>7} {'err deg':>8} {'p95 deg':>8} {'unusable':>8}"
     )
     for label, row in case["matchers"].items():
         print(
             f"  {label:<26} {row['sim_median_ms']:>7.3f} {row['sim_ratio_to_icp']:>6.2f} "
+            f"{row['sim_sequence_median_ms']:>7.3f} "
             f"{row.get('intel_median_ms', float('nan')):>9.3f} "
             f"{row.get('intel_ratio_to_icp', float('nan')):>6.2f} "
             f"{row['sim_translation_error_mm_median']:>7.2f} "
