@@ -25,6 +25,7 @@ from __future__ import annotations
 import collections
 import dataclasses
 import math
+import numbers
 import re
 from collections.abc import Callable, Sequence
 
@@ -62,6 +63,10 @@ class OdometryConfig:
         Centre the matcher's search on a constant-velocity prediction, the last step (False: on
         zero motion). The step is not scaled by the time stamps: real logs' stamps jitter and
         step backwards (the Intel log), and scaling by them made its matches worse.
+    prediction_steps : int
+        The constant velocity is the median, per component, of the last this many steps (1: the
+        last step alone): one wrong step, a match that jumped, is then not extrapolated into the
+        next match's search and into a degenerate axis that the prediction holds.
     prediction_sigma : float
         Standard deviation of the constant-velocity prediction's translation, metres per axis:
         matchers that weigh candidate motions (the histogram matcher) prefer the peak nearest the
@@ -89,6 +94,7 @@ class OdometryConfig:
     keyframe_rotation_deg: float = 10.0
     keyframe_quality: float = 0.3
     predict: bool = True
+    prediction_steps: int = 2
     prediction_sigma: float = 0.2
     prediction_sigma_rotation_deg: float = 5.0
     rotation_window_deg: float | None = None
@@ -103,6 +109,11 @@ class OdometryConfig:
             raise ValueError(f"Expected a positive rate in Hz, got {self.rate!r}")
         if not (self.prediction_sigma > 0 and self.prediction_sigma_rotation_deg > 0):
             raise ValueError("Expected positive prediction standard deviations")
+        whole = isinstance(self.prediction_steps, numbers.Integral) and not isinstance(
+            self.prediction_steps, bool
+        )
+        if not (whole and 1 <= self.prediction_steps <= 50):
+            raise ValueError(f"Expected prediction_steps in 1-50, got {self.prediction_steps!r}")
         if not 0 <= self.deskew_passes <= 5:
             raise ValueError(f"Expected deskew_passes in 0-5, got {self.deskew_passes!r}")
 
@@ -301,7 +312,7 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
 
     key_scan, key_pose = prepared(0), poses[0]
     previous_scan = key_scan
-    last_step = np.zeros(3)
+    recent_steps = collections.deque([np.zeros(3)], maxlen=config.prediction_steps)
     rotation_window = (
         math.pi if config.rotation_window_deg is None else math.radians(config.rotation_window_deg)
     )
@@ -315,7 +326,7 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
         progress(1)
     for k in range(1, indices.size):
         scan = prepared(k)
-        step = last_step if config.predict else np.zeros(3)
+        step = _median_step(recent_steps) if config.predict else np.zeros(3)
         predicted = compose(poses[k - 1], step)
         prior = MotionPrior(
             pose=relative(key_pose, predicted), rotation_window=rotation_window, **sigmas
@@ -362,7 +373,7 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
             poses[k] = predicted
             usable[k] = False
             reasons[_reason_kind(result.reason)] += 1
-        last_step = relative(poses[k - 1], poses[k])
+        recent_steps.append(relative(poses[k - 1], poses[k]))
         previous_scan = scan
         if progress is not None:
             progress(k + 1)
@@ -375,3 +386,10 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
         results=tuple(results),
         reasons=reasons,
     )
+
+
+def _median_step(steps) -> np.ndarray:
+    """Per-component median of the recent steps (the step itself when there is one)."""
+    if len(steps) == 1:
+        return steps[0]
+    return np.median(np.array(steps), axis=0)

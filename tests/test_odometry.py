@@ -214,3 +214,33 @@ def test_without_a_prediction_the_fallback_already_predicts_no_motion_and_is_not
     assert [j for i, j, _ in matcher.asked if i == 5] == [0, 4]
     assert result.usable[5] and result.keyframe[4]
     np.testing.assert_allclose(result.poses[5], [0.45, 0.0, 0.0], atol=1e-12)
+
+
+class _Jumping:
+    """A stand-in matcher: every scan moves 10 cm along x, but the match into scan 3 jumps to
+    50 cm. Records the prior of every match."""
+
+    def __init__(self, times):
+        self.times, self.asked = list(times), {}
+
+    def match(self, reference, current, prior):
+        i = self.times.index(current.time)
+        self.asked[i] = prior.pose.copy()
+        return MatchResult(pose=np.array([0.5 if i == 3 else 0.1, 0.0, 0.0]), usable=True)
+
+
+@pytest.mark.parametrize(("steps", "predicted"), [(1, 0.5), (2, 0.3), (3, 0.1)])
+def test_the_prediction_is_the_median_of_the_last_steps(steps, predicted):
+    scans = _run(duration=1.0, noise=0.0).scans[:8]
+    matcher = _Jumping([s.time for s in scans])
+    config = OdometryConfig(deskew_passes=0, keyframes=False, prediction_steps=steps)
+    run_odometry(scans, matcher, config)
+    # The jump into scan 3 is extrapolated into scan 4's search whole, halved, or not at all.
+    np.testing.assert_allclose(matcher.asked[4], [predicted, 0.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(matcher.asked[7], [0.1, 0.0, 0.0], atol=1e-12)
+
+
+@pytest.mark.parametrize("steps", [0, 51, 2.0, True])
+def test_config_rejects_prediction_steps_out_of_range(steps):
+    with pytest.raises(ValueError, match="prediction_steps"):
+        OdometryConfig(prediction_steps=steps)
