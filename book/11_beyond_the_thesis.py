@@ -322,30 +322,6 @@ pd.DataFrame(
 # code makes every axis degenerate).
 
 # %% [markdown]
-# The simulated trials start now in two worker processes and run in the background while this
-# process works through the real logs below; the next cell after those collects them.
-
-# %%
-sim_started = time.perf_counter()
-builtin_profile("profile1")  # replays the four profiles once (5 s); forked workers inherit them
-pool = concurrent.futures.ProcessPoolExecutor(WORKERS)
-# Start both workers from this thread, before any other thread exists (they are forked).
-list(pool.map(abs, range(WORKERS)))
-
-
-def simulate_all():
-    """The three sweeps, one after the other, on the pool (run in a background thread)."""
-    common = {"root_seed": SEED, "executor": pool, "common_seeds": True, "progress": False}
-    table = sweep(table_trials + snapshot_trials, trials_per_setting=seeds, **common)
-    hallway = sweep(hallway_trials, trials_per_setting=hallway_seeds, **common)
-    ablation = sweep(ablation_trials, trials_per_setting=ablation_seeds, **common)
-    return table, hallway, ablation, time.perf_counter() - sim_started
-
-
-background = concurrent.futures.ThreadPoolExecutor(1)
-simulations = background.submit(simulate_all)
-
-# %% [markdown]
 # ## The real logs
 #
 # The Intel Research Lab and ACES logs (180° at 1°, 180 beams, SICK LMS) with the reference
@@ -395,51 +371,84 @@ def scored_run(scans, relations, matcher, config) -> dict:
     }
 
 
+def log_run(name: str, matcher: str, settings: dict, config: OdometryConfig, n_scans: int):
+    """:func:`scored_run` of a matcher on the first ``n_scans`` scans of a log read below (run
+    in a worker process, which has the logs from its parent)."""
+    log, relations = data[name]
+    scans = log.scans[: min(n_scans, len(log))]
+    return scored_run(scans, relations, make_matcher(matcher, **settings), config)
+
+
+data = {name: loaded for name in LOGS if (loaded := load_log(name)) is not None}
+
+# %% [markdown]
+# The runs on the logs and the simulated trials share one pool of two worker processes, forked
+# from this one now that the logs are read and the profiles replayed (the workers inherit both).
+# The runs on the logs are handed to it first, then the three sweeps of trials at once (each
+# from a thread of this process); the next cells collect them.
+
+# %%
 started = time.perf_counter()
-real, data = {}, {}
-for name in LOGS:
-    loaded = load_log(name)
-    if loaded is None:
-        continue
-    data[name] = loaded
-    log, relations = loaded
-    scans = log.scans[: min(log_scans, len(log))]
-    real[name] = {}
-    for m in matchers:
-        settings, config = log_settings(m)
-        real[name][m] = scored_run(scans, relations, make_matcher(m, **settings), config)
+builtin_profile("profile1")  # replays the four profiles once (5 s); forked workers inherit them
+pool = concurrent.futures.ProcessPoolExecutor(WORKERS)
+# Start both workers from this thread, before any other thread exists (they are forked).
+list(pool.map(abs, range(WORKERS)))
+real_jobs = {
+    (name, m): pool.submit(log_run, name, m, *log_settings(m), log_scans)
+    for name in data
+    for m in matchers
+}
+ablation_jobs = {}
+if "intel" in data:
+    n_intel = len(data["intel"][0])
+    for key, (_, settings, config, on_logs) in ABLATION.items():
+        same_run = key == "full" and min(ablation_log_scans, n_intel) == min(log_scans, n_intel)
+        if on_logs and not same_run:  # the full variant is the table's run when the prefixes match
+            job = pool.submit(log_run, "intel", "histogram", settings, config, ablation_log_scans)
+            ablation_jobs[key] = job
+common = {"root_seed": SEED, "executor": pool, "common_seeds": True, "progress": False}
+background = concurrent.futures.ThreadPoolExecutor(3)
+simulations = [
+    background.submit(sweep, trials, trials_per_setting=n, **common)
+    for trials, n in (
+        (table_trials + snapshot_trials, seeds),
+        (hallway_trials, hallway_seeds),
+        (ablation_trials, ablation_seeds),
+    )
+]
+
+# %%
+real = {name: {m: real_jobs[name, m].result() for m in matchers} for name in data}
 ablation_real = {}
 if "intel" in data:
-    log, relations = data["intel"]
-    scans = log.scans[: min(ablation_log_scans, len(log))]
-    for key, (_, settings, config, on_logs) in ABLATION.items():
-        if key == "full" and len(scans) == real["intel"]["histogram"]["scans"]:
+    for key in ABLATION:
+        if key in ablation_jobs:
+            ablation_real[key] = ablation_jobs[key].result()
+        elif key == "full":
             ablation_real[key] = real["intel"]["histogram"]  # the same run
-        elif on_logs:
-            matcher = make_matcher("histogram", **settings)
-            ablation_real[key] = scored_run(scans, relations, matcher, config)
 results["timings"] = {"real_s": time.perf_counter() - started}
-print(f"real logs and the ablation on Intel: {results['timings']['real_s']:.0f} s")
+print(
+    f"real logs and the ablation on Intel: {results['timings']['real_s']:.0f} s on {WORKERS} "
+    "processes"
+)
 
 # %% [markdown]
 # The simulated trials, collected (cached ones come back at once):
 
 # %%
-runs, hallway_runs, ablation_runs, simulated_s = simulations.result()
+runs, hallway_runs, ablation_runs = sweeps = [job.result() for job in simulations]
 background.shutdown()
 pool.shutdown()
-sweeps = (runs, hallway_runs, ablation_runs)
 results["timings"].update(
-    simulated_s=simulated_s,
+    pool_s=time.perf_counter() - started,
     trials=sum(f.attrs["trials"] for f in sweeps),
     trials_computed=sum(f.attrs["computed"] for f in sweeps),
     trials_cached=sum(f.attrs["cached"] for f in sweeps),
 )
 t = results["timings"]
 print(
-    f"{t['trials']} simulated trials in {t['simulated_s']:.0f} s on {WORKERS} processes "
-    f"({t['trials_computed']} computed, {t['trials_cached']} from the cache), alongside the "
-    "real logs"
+    f"{t['trials']} simulated trials ({t['trials_computed']} computed, {t['trials_cached']} from "
+    f"the cache) and the runs on the real logs: {t['pool_s']:.0f} s on {WORKERS} processes"
 )
 
 
@@ -478,8 +487,8 @@ drift = drift_by_label(pd.concat(sweeps, ignore_index=True))
 # %% [markdown]
 # ## Speed
 #
-# Neither the simulated trials (two at a time, partly from the cache) nor the runs on the logs
-# (beside them) were timed fairly. The speed is measured here instead, with nothing else of this
+# Neither the simulated trials (partly from the cache) nor the runs on the logs, two at a time on
+# the pool, were timed fairly. The speed is measured here instead, with nothing else of this
 # chapter running, on short runs: the first `TIMING_SECONDS` of two simulated runs — the 1 m/s
 # loop of the ANT-like room (`ant-loop`: the same room and scanner as the profiles) and the
 # hallway walk — and the first `TIMING_SCANS` scans of each log. The first column is the median
