@@ -56,9 +56,11 @@ QUICK = False
 TRIALS = 6
 PAIR_DRAWS = 60
 FILTERS = [5, 10, 15, 20]
+WORKERS = 2  # the walks run side by side, one per process
 RESULTS_DIR = "../build/full/results"
 
 # %%
+import concurrent.futures
 import math
 import time
 
@@ -653,24 +655,42 @@ plt.show()
 #
 # Fig 4.26 processes one hallway walk at four filter settings. We walk the same path with fresh
 # noise several times, run the thesis-exact matcher at filters 5, 10, 15 and 20 on each, and the
-# improved matcher beside them; the paths are drawn in the room's frame.
+# improved matcher beside them; the paths are drawn in the room's frame. The walks, here and in
+# the next two sections, are independent: they (and in the last section the matchers on the one
+# walk) run side by side in `WORKERS` worker processes forked from this one.
+
 
 # %%
-trial_runs = [run] + [
-    simulate_run(ant, walk, ld_oem, noise_sigma=NOISE, rng=seeded(3, trial))
-    for trial in range(1, TRIALS)
-]
-rows, paths, held_speeds = [], {}, []
-for trial, r_ in enumerate(trial_runs):
+def walk_trial(trial: int) -> dict:
+    """Every filter and the improved matcher on walk ``trial`` (one worker's job): the scores and
+    the path in the room's frame of each, and the speed the improved matcher carried. Walk 0 is
+    the one above; its runs at filters 10 and 15 and with the improved matcher are reused."""
+    r_ = (
+        run
+        if trial == 0
+        else simulate_run(ant, walk, ld_oem, noise_sigma=NOISE, rng=seeded(3, trial))
+    )
+    estimates = {}
     for setting in FILTERS:
         key = f"thesis_f{setting}"
-        od_ = main[key] if trial == 0 and key in main else thesis_run(r_, setting)
-        rows.append({"matcher": key, "trial": trial, **score(od_, r_)})
-        paths.setdefault(key, []).append(compose(r_.truth.poses[0], od_.poses))
-    od_ = main["improved"] if trial == 0 else run_odometry(r_.scans, improved)
-    rows.append({"matcher": "improved", "trial": trial, **score(od_, r_)})
-    held_speeds.append(flag_stats(od_, r_)["held_speed_median_mps"])
-    paths.setdefault("improved", []).append(compose(r_.truth.poses[0], od_.poses))
+        estimates[key] = main[key] if trial == 0 and key in main else thesis_run(r_, setting)
+    estimates["improved"] = main["improved"] if trial == 0 else run_odometry(r_.scans, improved)
+    return {
+        "scores": {key: score(od_, r_) for key, od_ in estimates.items()},
+        "paths": {key: compose(r_.truth.poses[0], od_.poses) for key, od_ in estimates.items()},
+        "held_speed": flag_stats(estimates["improved"], r_)["held_speed_median_mps"],
+    }
+
+
+order = [*range(1, TRIALS), 0]  # walk 0 reuses three runs: the shortest job, last
+with concurrent.futures.ProcessPoolExecutor(WORKERS) as pool:
+    walks = dict(zip(order, pool.map(walk_trial, order), strict=True))
+rows, paths, held_speeds = [], {}, []
+for trial in range(TRIALS):
+    for key, rec in walks[trial]["scores"].items():
+        rows.append({"matcher": key, "trial": trial, **rec})
+        paths.setdefault(key, []).append(walks[trial]["paths"][key])
+    held_speeds.append(walks[trial]["held_speed"])
 trials = pd.DataFrame(rows)
 keys = [f"thesis_f{s}" for s in FILTERS] + ["improved"]
 fig, axes = plt.subplots(1, len(keys), figsize=(3.0 * len(keys), 6.5), sharey=True)
@@ -748,11 +768,16 @@ summary.rename(
 
 # %%
 steady = hallway_walk(weave_deg=0.0)
-steady_rows = []
-for trial in range(TRIALS):
+
+
+def steady_trial(trial: int) -> list[dict]:
+    """Filters 10 and 15 on steady walk ``trial`` (one worker's job): their scores."""
     r_ = simulate_run(ant, steady, ld_oem, noise_sigma=NOISE, rng=seeded(4, trial))
-    for setting in (10, 15):
-        steady_rows.append({"matcher": f"thesis_f{setting}", **score(thesis_run(r_, setting), r_)})
+    return [{"matcher": f"thesis_f{s}", **score(thesis_run(r_, s), r_)} for s in (10, 15)]
+
+
+with concurrent.futures.ProcessPoolExecutor(WORKERS) as pool:
+    steady_rows = [row for rows_ in pool.map(steady_trial, range(TRIALS)) for row in rows_]
 steady_summary = (
     pd.DataFrame(steady_rows)
     .groupby("matcher")[["progress_m", "max_backward_m", "jump_share_hallway"]]
@@ -783,19 +808,23 @@ plain_walk = builtin_trajectory("hallway-walk")
 if QUICK:
     plain_walk = plain_walk.resample(plain_walk.times[plain_walk.times <= 20.0])
 plain_run = simulate_run(plain, plain_walk, ld_oem, noise_sigma=NOISE, rng=seeded(5))
-plain_results = {
-    "thesis_f10": thesis_run(plain_run, 10),
-    "thesis_f15": thesis_run(plain_run, 15),
-    "improved": run_odometry(plain_run.scans, improved),
-}
-plain_scores = {key: score(od_, plain_run) for key, od_ in plain_results.items()}
-plain_scores["improved"].update(
-    {
-        key: value
-        for key, value in flag_stats(plain_results["improved"], plain_run).items()
-        if key in ("flag_along_share_hallway", "held_speed_median_mps")
-    }
-)
+
+
+def plain_score(key: str) -> dict:
+    """One matcher on the plain hallway's walk (one worker's job): its scores, and for the
+    improved matcher its flags."""
+    if key == "improved":
+        od_ = run_odometry(plain_run.scans, improved)
+        flags_ = flag_stats(od_, plain_run)
+        kept = ("flag_along_share_hallway", "held_speed_median_mps")
+        return {**score(od_, plain_run), **{k: flags_[k] for k in kept}}
+    return score(thesis_run(plain_run, int(key.removeprefix("thesis_f"))), plain_run)
+
+
+plain_keys = ["improved", "thesis_f10", "thesis_f15"]  # the longest run first
+with concurrent.futures.ProcessPoolExecutor(WORKERS) as pool:
+    plain_scores = dict(zip(plain_keys, pool.map(plain_score, plain_keys), strict=True))
+plain_scores = {key: plain_scores[key] for key in ("thesis_f10", "thesis_f15", "improved")}
 results["plain_hallway"] = plain_scores
 plain_table = pd.DataFrame(plain_scores).T.rename(index=LABELS)
 plain_table[
