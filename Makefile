@@ -15,6 +15,9 @@ EXECUTED := $(patsubst book/%.py,$(OUT)/notebooks/%.ipynb,$(CHAPTERS))
 # The front page collects every chapter's results, so it runs after them.
 FRONT := $(OUT)/notebooks/index.ipynb
 PKG_SOURCES := $(shell find ladar_core -name '*.py' 2>/dev/null)
+# The chapters and the tests keep the replayed quadrotor profiles here (ladar_core.quadrotor).
+LADAR_CACHE_DIR ?= $(abspath build/cache)
+CACHE_ENV := LADAR_CACHE_DIR=$(LADAR_CACHE_DIR)
 
 .PHONY: help setup test book chapters lab bench lint clean distclean
 .DEFAULT_GOAL := help
@@ -39,14 +42,14 @@ $(STAMP): pyproject.toml requirements.lock
 	@touch $(STAMP)
 
 test: $(STAMP)
-	$(BIN)/python -m pytest
+	$(CACHE_ENV) $(BIN)/python -m pytest
 
 chapters: $(EXECUTED)
 
 $(OUT)/notebooks/%.ipynb: book/%.py $(PKG_SOURCES) $(STAMP)
 	@mkdir -p $(@D) $(OUT)/results
 	$(BIN)/jupytext --to ipynb --output - $< | \
-		$(BIN)/papermill - $@ --cwd book --kernel python3 --progress-bar \
+		$(CACHE_ENV) $(BIN)/papermill - $@ --cwd book --kernel python3 --progress-bar \
 		-p QUICK $(if $(filter quick,$(MODE)),True,False) -p RESULTS_DIR $(abspath $(OUT)/results)
 
 $(FRONT): $(EXECUTED) data/thesis_targets.md

@@ -23,6 +23,17 @@ simulator is not published, so this module stands in for it:
   ``data/profiles/`` (regenerate them with ``python -m ladar_core.quadrotor --write-profiles
   data/profiles``; see the README there).
 
+The replay of the four profiles costs a process about 5 s of RK4 steps. It is kept in memory for
+the process, and on disk when the environment variable ``LADAR_CACHE_DIR`` names a directory
+(:data:`CACHE_ENV`; the Makefile sets it to ``build/cache`` for the chapters and the tests): the
+recorded states go to ``$LADAR_CACHE_DIR/quadrotor/builtin-profiles-<key>.npz``, where the key
+is a SHA-256 of the four command files, the default :class:`QuadrotorParams` and
+:class:`AttitudeController`, the sources of this module, :mod:`ladar_core.frames` and
+:mod:`ladar_core.trajectory`, and the numpy version, so that a change to any of them replays the
+profiles again. A cache file that cannot be read, or holds anything but the states of that
+replay, is replayed and overwritten; the flights built from a cache file equal the replayed ones
+exactly. Without the variable nothing is written anywhere.
+
 Conventions are those of :mod:`ladar_core.frames`: navigation frame East-North-Up, body x
 forward, y left, z up, ``C_nav_body = Rz(yaw) Ry(pitch) Rx(roll)``. Thrust acts along body +z, so
 a positive pitch tilts it forward (acceleration along body +x) and a positive roll tilts it to
@@ -51,9 +62,13 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import functools
+import hashlib
 import itertools
 import math
 import os
+import tempfile
+import warnings
+import zipfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import NamedTuple
@@ -107,6 +122,7 @@ COMMAND_COLUMNS = ("t", "roll_cmd", "pitch_cmd", "yaw_cmd", "thrust_cmd")
 PROFILE_NAMES = ("profile1", "profile2", "profile3", "profile4")
 
 PROFILES_DIR = Path(__file__).resolve().parent.parent / "data" / "profiles"
+CACHE_ENV = "LADAR_CACHE_DIR"  # the environment variable naming the on-disk cache directory
 
 _TIME_TOLERANCE = 1e-9
 _FILE_DECIMALS = 4
@@ -761,8 +777,12 @@ def _fly(
         s = _rk4_step(s, command_for_step(i, t0 + i * dt, s), dt, model)
     if n_steps % record_every == 0:
         states[-1] = s
-    times = t0 + np.arange(n_out) * (record_every * dt)
-    return times, states
+    return _output_times(t0, n_steps, dt, record_every), states
+
+
+def _output_times(t0: float, n_steps: int, dt: float, record_every: int) -> np.ndarray:
+    """The times :func:`_fly` records the states at, seconds, shape (N,)."""
+    return t0 + np.arange(n_steps // record_every + 1) * (record_every * dt)
 
 
 def _flight_from_states(times, states, commands: CommandSeries, name: str) -> Flight:
@@ -868,6 +888,19 @@ def simulate_flights(
     ValueError
         As :func:`simulate_flight`, and when the time stamps differ.
     """
+    series, times, states = _simulate_states(
+        commands,
+        params=params,
+        controller=controller,
+        output_rate=output_rate,
+        internal_rate=internal_rate,
+    )
+    return [_flight_from_states(times, states[:, b], cmd, cmd.name) for b, cmd in enumerate(series)]
+
+
+def _simulate_states(commands, *, params, controller, output_rate, internal_rate):
+    """The checks and the integration of :func:`simulate_flights`: the command series, the
+    output times, shape (N,), and the recorded states, shape (N, B, 16)."""
     series = [_as_commands(c) for c in commands]
     if not series:
         raise ValueError("Expected at least one command series, got none")
@@ -896,7 +929,7 @@ def simulate_flights(
         _model(params, controller),
         lambda i, _t, _s: table[index[i]],
     )
-    return [_flight_from_states(times, states[:, b], cmd, cmd.name) for b, cmd in enumerate(series)]
+    return series, times, states
 
 
 # --- scene clearance ------------------------------------------------------------------------------
@@ -1776,18 +1809,92 @@ def write_profiles(directory, flights: dict[str, Flight] | None = None) -> list[
     return paths
 
 
-@functools.lru_cache(maxsize=1)
-def _builtin_profiles() -> dict[str, Flight]:
-    series = []
-    for name in PROFILE_NAMES:
-        path = PROFILES_DIR / f"{name}.csv"
+def _profile_paths() -> list[Path]:
+    paths = [PROFILES_DIR / f"{name}.csv" for name in PROFILE_NAMES]
+    for name, path in zip(PROFILE_NAMES, paths, strict=True):
         if not path.is_file():
             raise FileNotFoundError(
                 f"command file of {name!r} not found at {path}; regenerate it with "
                 "python -m ladar_core.quadrotor --write-profiles data/profiles"
             )
-        series.append(read_commands(path, name=name))
-    flights = simulate_flights(series)  # one batch: the four share their time stamps
+    return paths
+
+
+def _profiles_cache_file(directory, paths: list[Path]) -> Path:
+    """Where the replayed states of the profiles are kept under ``directory``."""
+    digest = hashlib.sha256()
+    for path in paths:
+        digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    digest.update(f"{QuadrotorParams()!r}\0{AttitudeController()!r}\0{np.__version__}".encode())
+    here = Path(__file__)
+    for module in (here, here.with_name("frames.py"), here.with_name("trajectory.py")):
+        digest.update(module.read_bytes())
+    return Path(directory) / "quadrotor" / f"builtin-profiles-{digest.hexdigest()}.npz"
+
+
+def _load_states(path: Path, n_flights: int, times: np.ndarray) -> np.ndarray | None:
+    """The states stored at ``path``, shape (N, n_flights, 16), if they are those of a replay
+    recorded at ``times``; None for a missing, unreadable or different file."""
+    try:
+        with np.load(path, allow_pickle=False) as stored:
+            stored_times, states = stored["times"], stored["states"]
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile):
+        return None
+    expected = (times.size, n_flights, len(STATE_FIELDS))
+    if (
+        stored_times.shape != times.shape
+        or not np.array_equal(stored_times, times)
+        or states.shape != expected
+        or states.dtype != np.float64
+        or not np.all(np.isfinite(states))
+    ):
+        return None
+    return states
+
+
+def _store_states(path: Path, times: np.ndarray, states: np.ndarray) -> None:
+    """Write the replay to ``path`` atomically (a concurrent reader sees the old file or the new
+    one); a directory that cannot be written only costs the next process a replay."""
+    temporary = None
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=path.stem, suffix=".tmp")
+        with os.fdopen(handle, "wb") as file:
+            np.savez(file, times=times, states=states)
+        os.chmod(temporary, 0o644)  # mkstemp makes it private
+        os.replace(temporary, path)
+    except OSError as exc:
+        warnings.warn(f"could not cache the replayed profiles at {path}: {exc}", stacklevel=3)
+        if temporary is not None and os.path.exists(temporary):
+            os.unlink(temporary)
+
+
+def _replay_profiles() -> tuple[list[CommandSeries], np.ndarray, np.ndarray]:
+    """Read the command files and replay them (from the on-disk cache when there is one)."""
+    paths = _profile_paths()
+    series = [read_commands(path, name=path.stem) for path in paths]
+    directory = os.environ.get(CACHE_ENV)
+    path = _profiles_cache_file(directory, paths) if directory else None
+    n_steps, dt, record_every = _step_plan(series[0].duration, 100.0, 500.0)
+    times = _output_times(series[0].start, n_steps, dt, record_every)
+    states = None if path is None else _load_states(path, len(series), times)
+    if states is None:
+        series, times, states = _simulate_states(
+            series,
+            params=QuadrotorParams(),
+            controller=AttitudeController(),
+            output_rate=100.0,
+            internal_rate=500.0,
+        )
+        if path is not None:
+            _store_states(path, times, states)
+    return series, times, states
+
+
+@functools.lru_cache(maxsize=1)
+def _builtin_profiles() -> dict[str, Flight]:
+    series, times, states = _replay_profiles()  # one batch: the four share their time stamps
+    flights = [_flight_from_states(times, states[:, b], c, c.name) for b, c in enumerate(series)]
     scene = builtin_scene("ant")
     for flight in flights:
         check_clearance(flight.trajectory, scene, min_clearance=_PROFILE_MIN_CLEARANCE)
@@ -1800,7 +1907,8 @@ def builtin_profile(name: str) -> Flight:
     The flight is simulated with the default :class:`QuadrotorParams` and
     :class:`AttitudeController` at 100 Hz (RK4 at 500 Hz), checked to keep at least 0.5 m from
     every wall of the ``ant`` scene and from its floor and 3 m ceiling, and cached. The four
-    profiles are replayed together on the first call (about 5 s).
+    profiles are replayed together on the first call (about 5 s), or read back from the
+    directory named by the environment variable ``LADAR_CACHE_DIR`` (see the module docstring).
 
     Parameters
     ----------
