@@ -384,8 +384,9 @@ data = {name: loaded for name in LOGS if (loaded := load_log(name)) is not None}
 # %% [markdown]
 # The runs on the logs and the simulated trials share one pool of two worker processes, forked
 # from this one now that the logs are read and the profiles replayed (the workers inherit both).
-# The runs on the logs are handed to it first, then the three sweeps of trials at once (each
-# from a thread of this process); the next cells collect them.
+# The runs on the logs are handed to it first, then the sweeps of trials (from two threads of
+# this process: the table's and then the ablation's in one, the hallway's in the other); the next
+# cells collect them.
 
 # %%
 started = time.perf_counter()
@@ -407,15 +408,18 @@ if "intel" in data:
             job = pool.submit(log_run, "intel", "histogram", settings, config, ablation_log_scans)
             ablation_jobs[key] = job
 common = {"root_seed": SEED, "executor": pool, "common_seeds": True, "progress": False}
-background = concurrent.futures.ThreadPoolExecutor(3)
-simulations = [
-    background.submit(sweep, trials, trials_per_setting=n, **common)
-    for trials, n in (
-        (table_trials + snapshot_trials, seeds),
-        (hallway_trials, hallway_seeds),
-        (ablation_trials, ablation_seeds),
-    )
-]
+
+
+def table_then_ablation():
+    """The table's sweep, then the ablation's: its full variant is the table's trial of the
+    improved matcher, which the second sweep reads back from the cache instead of running again."""
+    table = sweep(table_trials + snapshot_trials, trials_per_setting=seeds, **common)
+    return table, sweep(ablation_trials, trials_per_setting=ablation_seeds, **common)
+
+
+background = concurrent.futures.ThreadPoolExecutor(2)
+simulations = background.submit(table_then_ablation)
+hallway_sweep = background.submit(sweep, hallway_trials, trials_per_setting=hallway_seeds, **common)
 
 # %%
 real = {name: {m: real_jobs[name, m].result() for m in matchers} for name in data}
@@ -436,7 +440,8 @@ print(
 # The simulated trials, collected (cached ones come back at once):
 
 # %%
-runs, hallway_runs, ablation_runs = sweeps = [job.result() for job in simulations]
+(runs, ablation_runs), hallway_runs = simulations.result(), hallway_sweep.result()
+sweeps = (runs, hallway_runs, ablation_runs)
 background.shutdown()
 pool.shutdown()
 results["timings"].update(
