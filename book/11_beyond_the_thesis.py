@@ -36,8 +36,9 @@
 # motion compensation (`ladar_core.experiments.THESIS_ODOMETRY`) — and its filter at the
 # thesis's recommendations: 10 points on the simulated flights (the setting of its Fig 4.3 and
 # 4.12), 15 on real scans (its best on the lab runs, Fig 4.19–4.22). Every other matcher runs
-# with the package's odometry defaults: a constant-velocity prior, keyframes held while they
-# still match, and two de-skewing passes where the scans have a sweep time.
+# with the package's odometry defaults: a constant-velocity prior (the mean of the last two
+# steps), keyframes held while they still match, and two de-skewing passes where the scans have
+# a sweep time.
 
 # %% tags=["parameters"]
 SEED = 2011
@@ -194,7 +195,7 @@ hallway_trials = [simulated("hallway", m, f"hallway|{m}") for m in matchers]
 # ### The ablation variants
 #
 # The improved histogram matcher differs from the thesis's in five ways inside the matcher
-# (`ladar_core/matchers/histogram.py`) and in four in the odometry around it
+# (`ladar_core/matchers/histogram.py`) and in five in the odometry around it
 # (`ladar_core/odometry.py`). Each variant below switches one of them off with a setting that
 # exists; where an improvement has no switch, the table says so rather than the library being
 # changed for this chapter.
@@ -253,6 +254,12 @@ ABLATION = {
         OdometryConfig(predict=False),
         True,
     ),
+    "last_step_prediction": (
+        "the prediction's smoothing: the last step alone, not the mean of the last two",
+        {},
+        OdometryConfig(prediction_steps=1),
+        True,
+    ),
     "no_prediction_weight": (
         "the prediction's weight on the peaks (windows still centred on it)",
         {},
@@ -266,7 +273,7 @@ ABLATION = {
         False,  # CARMEN logs record no sweep time: nothing to de-skew, the run is the full one
     ),
     "thesis_odometry": (
-        "all four odometry improvements (the thesis's odometry, improved matcher)",
+        "all five odometry improvements (the thesis's odometry, improved matcher)",
         {},
         THESIS_ODOMETRY,
         True,
@@ -280,6 +287,7 @@ NAMES = {  # what each variant switches off, in a few words
     "no_refine": "the refinement",
     "no_keyframes": "the keyframes",
     "no_prediction": "the prediction",
+    "last_step_prediction": "the prediction's smoothing",
     "no_prediction_weight": "the prediction's weight",
     "no_deskew": "the de-skewing",
     "thesis_odometry": "all the odometry's improvements",
