@@ -656,8 +656,8 @@ plt.show()
 # Fig 4.26 processes one hallway walk at four filter settings. We walk the same path with fresh
 # noise several times, run the thesis-exact matcher at filters 5, 10, 15 and 20 on each, and the
 # improved matcher beside them; the paths are drawn in the room's frame. The walks, here and in
-# the next two sections, are independent: they (and in the last section the matchers on the one
-# walk) run side by side in `WORKERS` worker processes forked from this one.
+# the next section, are independent: they run side by side in `WORKERS` worker processes forked
+# from this one.
 
 
 # %%
@@ -808,23 +808,19 @@ plain_walk = builtin_trajectory("hallway-walk")
 if QUICK:
     plain_walk = plain_walk.resample(plain_walk.times[plain_walk.times <= 20.0])
 plain_run = simulate_run(plain, plain_walk, ld_oem, noise_sigma=NOISE, rng=seeded(5))
-
-
-def plain_score(key: str) -> dict:
-    """One matcher on the plain hallway's walk (one worker's job): its scores, and for the
-    improved matcher its flags."""
-    if key == "improved":
-        od_ = run_odometry(plain_run.scans, improved)
-        flags_ = flag_stats(od_, plain_run)
-        kept = ("flag_along_share_hallway", "held_speed_median_mps")
-        return {**score(od_, plain_run), **{k: flags_[k] for k in kept}}
-    return score(thesis_run(plain_run, int(key.removeprefix("thesis_f"))), plain_run)
-
-
-plain_keys = ["improved", "thesis_f10", "thesis_f15"]  # the longest run first
-with concurrent.futures.ProcessPoolExecutor(WORKERS) as pool:
-    plain_scores = dict(zip(plain_keys, pool.map(plain_score, plain_keys), strict=True))
-plain_scores = {key: plain_scores[key] for key in ("thesis_f10", "thesis_f15", "improved")}
+plain_results = {
+    "thesis_f10": thesis_run(plain_run, 10),
+    "thesis_f15": thesis_run(plain_run, 15),
+    "improved": run_odometry(plain_run.scans, improved),
+}
+plain_scores = {key: score(od_, plain_run) for key, od_ in plain_results.items()}
+plain_scores["improved"].update(
+    {
+        key: value
+        for key, value in flag_stats(plain_results["improved"], plain_run).items()
+        if key in ("flag_along_share_hallway", "held_speed_median_mps")
+    }
+)
 results["plain_hallway"] = plain_scores
 plain_table = pd.DataFrame(plain_scores).T.rename(index=LABELS)
 plain_table[
