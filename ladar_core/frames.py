@@ -55,6 +55,9 @@ def wrap_angle(angle):
     numpy.ndarray or float
         The same angles in [-pi, pi).
     """
+    if isinstance(angle, (float, int)):  # one angle (NumPy's float64 included): plain floats
+        wrapped = (angle + math.pi) % TWO_PI - math.pi
+        return -math.pi if wrapped >= math.pi else float(wrapped)
     wrapped = np.mod(np.asarray(angle, dtype=float) + np.pi, 2.0 * np.pi) - np.pi
     # np.mod can round a tiny negative sum up to exactly 2 pi, which would give +pi.
     wrapped = np.where(wrapped >= np.pi, -np.pi, wrapped)
@@ -87,12 +90,6 @@ def check_poses(poses, name="pose"):
     if not finite:
         raise ValueError(f"Expected finite {name}, got non-finite values")
     return arr
-
-
-def _wrap_scalar(angle: float) -> float:
-    """:func:`wrap_angle` of one float, without numpy's per-call cost."""
-    wrapped = (angle + math.pi) % TWO_PI - math.pi
-    return -math.pi if wrapped >= math.pi else wrapped
 
 
 def rotation_2d(psi):
@@ -132,7 +129,7 @@ def compose(a_from_b, b_from_c):
     if a.ndim == 1 and b.ndim == 1:  # one pose each: the odometry loop's case, in plain floats
         (ax, ay, ap), (bx, by, bp) = a.tolist(), b.tolist()
         c, s = math.cos(ap), math.sin(ap)
-        return np.array([ax + c * bx - s * by, ay + s * bx + c * by, _wrap_scalar(ap + bp)])
+        return np.array([ax + c * bx - s * by, ay + s * bx + c * by, wrap_angle(ap + bp)])
     c, s = np.cos(a[..., 2]), np.sin(a[..., 2])
     x = a[..., 0] + c * b[..., 0] - s * b[..., 1]
     y = a[..., 1] + s * b[..., 0] + c * b[..., 1]
@@ -155,7 +152,7 @@ def inverse(a_from_b):
     if p.ndim == 1:
         x, y, psi = p.tolist()
         c, s = math.cos(psi), math.sin(psi)
-        return np.array([-c * x - s * y, s * x - c * y, _wrap_scalar(-psi)])
+        return np.array([-c * x - s * y, s * x - c * y, wrap_angle(-psi)])
     c, s = np.cos(p[..., 2]), np.sin(p[..., 2])
     x = -c * p[..., 0] - s * p[..., 1]
     y = s * p[..., 0] - c * p[..., 1]

@@ -34,6 +34,7 @@ import math
 import numpy as np
 
 from ..filters import check_filter_setting, moving_average
+from ..frames import wrap_angle
 from ..scan import Scan
 from .base import Matcher, MatchResult, MotionPrior, configured
 from .correlation import gaussian_spectrum, parabolic_offset, soft_circular_histogram
@@ -294,19 +295,15 @@ class HistogramMatcher(Matcher):
         reach = min(int(half_width / bin_width), n // 2)
         start = round(centre / bin_width) - reach
         values = np.take(curve, np.arange(start, start + 2 * reach + 1), mode="wrap")
-        if math.isfinite(sigma):
-            values_for_peak = _prior_weighted(
-                values, (np.arange(values.size) - reach) * bin_width, sigma
-            )
-        else:
-            values_for_peak = values
-        best = int(np.argmax(values_for_peak))
+        best = int(
+            np.argmax(_prior_weighted(values, (np.arange(values.size) - reach) * bin_width, sigma))
+        )
         k = (start + best) % n
         peak = float(curve[k])
         if not peak > 1e-9 * max(ref.support, 1.0):
             return None, curve, 0.0
         offset = parabolic_offset(curve[(k - 1) % n], peak, curve[(k + 1) % n])
-        psi = ((k + offset) * bin_width + math.pi) % TWO_PI - math.pi
+        psi = wrap_angle((k + offset) * bin_width)
         lobe = round(math.radians(4.0 * cfg.angle_smoothing_deg + 1.0) / bin_width)
         outside = [
             part for part in (values[: max(best - lobe, 0)], values[best + lobe + 1 :]) if part.size
@@ -461,7 +458,7 @@ class HistogramMatcher(Matcher):
             total = float(robust.sum())
             delta = -_solve_3x3(hessian + 1e-6 * total * _TRANSLATION_DAMPING, gradient)
             pose = pose + delta
-            pose[2] = (pose[2] + math.pi) % TWO_PI - math.pi
+            pose[2] = wrap_angle(float(pose[2]))
             history.append(pose.copy())
             gate = max(cfg.min_gate, min(gate, 6.0 * scale + 0.01))
             if math.hypot(delta[0], delta[1]) < 3e-4 and abs(delta[2]) < 3e-5:
