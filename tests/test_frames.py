@@ -241,3 +241,23 @@ def test_transform_points_preserves_distances(p):
 def test_outputs_have_wrapped_headings(p):
     for out in (inverse(p), compose(p, p), relative(p, np.zeros(3))):
         assert -math.pi <= out[2] <= math.pi
+
+
+def test_one_pose_gives_what_the_batched_poses_give():
+    rng = np.random.default_rng(3)
+    a = np.column_stack([rng.normal(0, 5, (50, 2)), rng.uniform(-4, 4, 50)])
+    b = np.column_stack([rng.normal(0, 5, (50, 2)), rng.uniform(-4, 4, 50)])
+    batched, inverted = compose(a, b), inverse(a)
+    for i in range(50):
+        np.testing.assert_allclose(compose(a[i], b[i]), batched[i], atol=1e-12)
+        np.testing.assert_allclose(inverse(a[i]), inverted[i], atol=1e-12)
+        assert -math.pi <= compose(a[i], b[i])[2] < math.pi
+    np.testing.assert_allclose(rotation_2d(0.7), rotation_2d(np.array([0.7]))[0], atol=1e-15)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf])
+def test_one_non_finite_pose_is_refused(bad):
+    with pytest.raises(ValueError, match="finite"):
+        compose((0.0, bad, 0.0), (1.0, 0.0, 0.0))
+    with pytest.raises(ValueError, match="finite"):
+        inverse((0.0, 0.0, bad))

@@ -344,3 +344,53 @@ def test_a_setting_the_matcher_does_not_have_is_named_with_its_settings(cls):
         cls(refin=False)
     with pytest.raises(ValueError, match="has no setting 'bogus'"):
         make_matcher(cls.name, bogus=1)
+
+
+def test_a_reference_reused_as_keyframe_gives_the_match_from_scratch():
+    # The reference's main direction, distance spectra and bearing table are kept with it after
+    # its first match; later matches against it must not depend on that.
+    rng = np.random.default_rng(11)
+    poses = [(3.0, 5.0, 0.2), (3.1, 5.05, 0.22), (3.25, 5.1, 0.26), (3.4, 5.2, 0.3)]
+    scans = [
+        simulate_scan(builtin_scene("ant"), LD_OEM, p, noise_sigma=0.02, rng=rng) for p in poses
+    ]
+    kept = HistogramMatcher()
+    for current in scans[1:]:
+        reused = kept.match(scans[0], current)
+        fresh = HistogramMatcher().match(scans[0], current)
+        assert reused.usable and fresh.usable
+        np.testing.assert_array_equal(reused.pose, fresh.pose)
+        np.testing.assert_array_equal(reused.covariance, fresh.covariance)
+    # A 180 deg scanner (an open scan: the bearing table ends instead of wrapping) the same way.
+    lms = [simulate_scan(builtin_scene("ant"), LMS, p, noise_sigma=0.01, rng=rng) for p in poses]
+    kept = HistogramMatcher()
+    kept.match(lms[0], lms[1])
+    np.testing.assert_array_equal(
+        kept.match(lms[0], lms[2]).pose, HistogramMatcher().match(lms[0], lms[2]).pose
+    )
+
+
+def test_the_closed_form_3x3_solve_and_2x2_eigen_agree_with_lapack():
+    from ladar_core.matchers.histogram import _eigh_2x2, _solve_3x3
+
+    rng = np.random.default_rng(12)
+    for _ in range(500):
+        a = rng.normal(size=(3, 6))
+        h = a @ a.T * 10 ** rng.uniform(-3, 5)
+        h[2, 2] *= 10 ** rng.uniform(-4, 4)
+        g = rng.normal(size=3)
+        expected = np.linalg.solve(h, g)
+        np.testing.assert_allclose(
+            _solve_3x3(h, g), expected, rtol=1e-9, atol=1e-12 * abs(expected).max()
+        )
+        values, vectors = _eigh_2x2(h[:2, :2])
+        np.testing.assert_allclose(
+            values, np.linalg.eigvalsh(h[:2, :2]), rtol=1e-9, atol=1e-9 * values.max()
+        )
+        np.testing.assert_allclose(h[:2, :2] @ vectors, vectors * values, atol=1e-9 * values.max())
+        np.testing.assert_allclose(vectors.T @ vectors, np.eye(2), atol=1e-12)
+    # Not a positive diagonal, or singular once scaled: LAPACK's answer (or its error).
+    odd = np.array([[0.0, 1.0, 0.0], [1.0, 2.0, 0.0], [0.0, 0.0, 3.0]])
+    np.testing.assert_allclose(_solve_3x3(odd, np.ones(3)), np.linalg.solve(odd, np.ones(3)))
+    with pytest.raises(np.linalg.LinAlgError):
+        _solve_3x3(np.ones((3, 3)), np.ones(3))

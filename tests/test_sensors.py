@@ -250,3 +250,13 @@ def test_scan_sequence_times_and_reversals():
 def test_scan_sequence_rejects_non_scans():
     with pytest.raises(TypeError, match="index 1"):
         ScanSequence([Scan(ranges=[1.0], angles=[0.0]), [1.0]])
+
+
+def test_angular_resolution_is_the_median_step_also_when_beams_are_uneven():
+    even = Scan(ranges=np.ones(5), angles=np.radians([0.0, 1.0, 2.0, 3.0, 4.0]))
+    assert even.angular_resolution == pytest.approx(math.radians(1.0), rel=1e-12)
+    uneven = Scan(ranges=np.ones(5), angles=np.radians([0.0, 1.0, 2.0, 3.0, 10.0]))
+    assert uneven.angular_resolution == pytest.approx(math.radians(1.0), rel=1e-12)
+    assert Scan(ranges=np.ones(3), angles=np.radians([0.0, 2.0, 3.0])).angular_resolution == (
+        pytest.approx(math.radians(1.5))
+    )

@@ -1,0 +1,72 @@
+"""Histograms and correlation helpers of the histogram matchers, against their definitions."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from ladar_core.matchers.correlation import (
+    circular_histogram,
+    parabolic_offset,
+    soft_circular_histogram,
+)
+
+
+def _soft_by_definition(values, period, bins, weights):
+    """Each value splits its weight between the bins whose centres k * period / bins enclose it."""
+    hist = np.zeros(bins)
+    for v, w in zip(values, weights, strict=True):
+        position = (v % period) * bins / period
+        k = math.floor(position)
+        frac = position - k
+        hist[k % bins] += w * (1.0 - frac)
+        hist[(k + 1) % bins] += w * frac
+    return hist
+
+
+@pytest.mark.parametrize(("period", "bins"), [(4.0, 400), (2.0 * math.pi, 3600), (1.0, 7)])
+def test_soft_histogram_wraps_negative_and_far_values(period, bins):
+    rng = np.random.default_rng(5)
+    values = np.concatenate([rng.normal(0.0, 30.0, 300), [0.0, period, -period, 3 * period]])
+    weights = rng.random(values.size)
+    np.testing.assert_allclose(
+        soft_circular_histogram(values, period, bins, weights),
+        _soft_by_definition(values, period, bins, weights),
+        atol=1e-9,
+    )
+
+
+def test_soft_histogram_rows_are_the_histograms_of_each_row():
+    rng = np.random.default_rng(6)
+    values, weights = rng.normal(0.0, 5.0, (2, 200)), rng.random((2, 200))
+    rows = soft_circular_histogram(values, 4.0, 400, weights)
+    assert rows.shape == (2, 400)
+    for i in range(2):
+        np.testing.assert_allclose(
+            rows[i], soft_circular_histogram(values[i], 4.0, 400, weights[i])
+        )
+    # The total weight is kept, whatever the wrapping.
+    np.testing.assert_allclose(rows.sum(axis=1), weights.sum(axis=1))
+
+
+def test_hard_histogram_rows_are_the_histograms_of_each_row():
+    rng = np.random.default_rng(7)
+    values = rng.normal(0.0, 5.0, (2, 300))
+    rows = circular_histogram(values, 4.0, 400)
+    assert rows.shape == (2, 400)
+    for i in range(2):
+        np.testing.assert_array_equal(rows[i], circular_histogram(values[i], 4.0, 400))
+    expected = np.bincount(np.floor(np.mod(values[1], 4.0) * 100).astype(int), minlength=400)
+    np.testing.assert_array_equal(rows[1], expected)
+
+
+def test_parabolic_offset_on_a_parabola_and_its_bounds():
+    # Samples of -(x - 0.3)^2 at -1, 0, 1: the vertex is 0.3 bins right of the centre.
+    left, centre, right = (-((x - 0.3) ** 2) for x in (-1.0, 0.0, 1.0))
+    assert parabolic_offset(left, centre, right) == pytest.approx(0.3)
+    assert parabolic_offset(np.float64(1.0), np.float64(1.0), np.float64(1.0)) == 0.0  # flat
+    assert parabolic_offset(0.0, 1.0, 10.0) == 0.0  # no maximum at the centre: not convex down
+    assert parabolic_offset(2.0, 1.0, -1.0) == -0.5  # vertex 1.5 bins left: clipped to half a bin
+    assert parabolic_offset(-1.0, 1.0, 2.0) == 0.5
