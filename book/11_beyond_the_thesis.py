@@ -37,8 +37,9 @@
 # thesis's recommendations: 10 points on the simulated flights (the setting of its Fig 4.3 and
 # 4.12), 15 on real scans (its best on the lab runs, Fig 4.19–4.22). Every other matcher runs
 # with the package's odometry defaults: a constant-velocity prior (the mean of the last two
-# steps), keyframes held while they still match, and two de-skewing passes where the scans have
-# a sweep time.
+# steps), keyframes held while they still match (and, with full-circle scans, stored keyframes
+# within 3 m taken up again when they match), and two de-skewing passes where the scans have a
+# sweep time.
 
 # %% tags=["parameters"]
 SEED = 2011
@@ -195,7 +196,7 @@ hallway_trials = [simulated("hallway", m, f"hallway|{m}") for m in matchers]
 # ### The ablation variants
 #
 # The improved histogram matcher differs from the thesis's in five ways inside the matcher
-# (`ladar_core/matchers/histogram.py`) and in five in the odometry around it
+# (`ladar_core/matchers/histogram.py`) and in six in the odometry around it
 # (`ladar_core/odometry.py`). Each variant below switches one of them off with a setting that
 # exists; where an improvement has no switch, the table says so rather than the library being
 # changed for this chapter.
@@ -272,8 +273,14 @@ ABLATION = {
         OdometryConfig(deskew_passes=0),
         False,  # CARMEN logs record no sweep time: nothing to de-skew, the run is the full one
     ),
+    "no_revisits": (
+        "keyframe revisits: a new keyframe whenever one is due",
+        {},
+        OdometryConfig(revisit="never"),
+        False,  # half-circle scans revisit no keyframes by default: the run is the full one
+    ),
     "thesis_odometry": (
-        "all five odometry improvements (the thesis's odometry, improved matcher)",
+        "all six odometry improvements (the thesis's odometry, improved matcher)",
         {},
         THESIS_ODOMETRY,
         True,
@@ -290,6 +297,7 @@ NAMES = {  # what each variant switches off, in a few words
     "last_step_prediction": "the prediction's smoothing",
     "no_prediction_weight": "the prediction's weight",
     "no_deskew": "the de-skewing",
+    "no_revisits": "the keyframe revisits",
     "thesis_odometry": "all the odometry's improvements",
 }
 ablation_trials = [
@@ -716,12 +724,16 @@ def worth(key: str, where: str) -> float:
     return ablation[key][where][field] / full[where][field]
 
 
+NOT_ON_LOGS = {  # why a variant is the full run on the log
+    "no_deskew": "no sweep time in the log",
+    "no_revisits": "half-circle scans: no revisits by default",
+}
 cells = {}
 for key, rec in ablation.items():
     row = {"switched off": ABLATION[key][0]}
     for where, label in WHERE.items():
         if where not in rec:
-            row[f"{label} error"], row[f"{label} × full"] = "— (no sweep time in the log)", ""
+            row[f"{label} error"], row[f"{label} × full"] = f"— ({NOT_ON_LOGS[key]})", ""
         elif where == "intel":
             r = rec[where]
             row[f"{label} error"] = f"{100 * r['translation_m']:.2f} cm, {r['rotation_deg']:.3f} °"

@@ -44,8 +44,9 @@
 # the same shape, and the lab runs against a total station are the public Intel and ACES laser
 # logs, scored with the reference relations of Kümmerle et al. (2009). Each chapter also runs
 # the package's improved histogram matcher — the thesis's method with a motion prior, sub-bin
-# peaks, degeneracy flags, keyframes, de-skewing and a point-to-line refinement — beside the
-# thesis's method as written, and, where it helps, Open3D's ICP and a line-based matcher.
+# peaks, degeneracy flags, keyframes (revisited when the scanner comes back), de-skewing and a
+# point-to-line refinement — beside the thesis's method as written, and, where it helps, Open3D's
+# ICP and a line-based matcher.
 #
 # The table below is generated when the book is built: every chapter records what it reproduced,
 # with the thesis's value, ours and a status, and this page collects them.

@@ -39,7 +39,7 @@ from .io.rosbag import read_rosbag_scans
 from .io.tum import quaternions_from_euler
 from .matchers import MATCHERS, make_matcher
 from .metrics import read_relations, relation_errors, run_errors
-from .odometry import OdometryConfig, run_odometry
+from .odometry import REVISIT_MODES, OdometryConfig, run_odometry
 from .quadrotor import PROFILE_NAMES, builtin_profile
 from .scan import ScanSequence
 from .scene import BUILTIN_SCENES, Scene2D, builtin_scene
@@ -199,7 +199,11 @@ def _cmd_odometry(args) -> int:
     matcher = make_matcher(args.method, **settings)
     thesis = args.method == "thesis"
     config = OdometryConfig(
-        rate=args.rate, keyframes=not thesis, predict=not thesis, deskew_passes=0 if thesis else 2
+        rate=args.rate,
+        keyframes=not thesis,
+        predict=not thesis,
+        deskew_passes=0 if thesis else 2,
+        revisit=args.revisit,
     )
     from tqdm import tqdm
 
@@ -223,7 +227,8 @@ def _cmd_odometry(args) -> int:
         f"{len(scans)} scans, {len(result.indices)} matched with {args.method} in "
         f"{elapsed:.1f} s ({len(result.indices) / max(elapsed, 1e-9):.0f} scans/s); "
         f"{result.n_unusable} unusable{f' ({reasons})' if reasons else ''}, "
-        f"{result.n_degenerate} degenerate; wrote {args.output}"
+        f"{result.n_degenerate} degenerate, {int(result.revisited.sum())} revisits; "
+        f"wrote {args.output}"
     )
     return 0
 
@@ -409,6 +414,14 @@ def _parser() -> argparse.ArgumentParser:
         default=None,
         metavar="N",
         help="moving-average filter setting in points (histogram matchers)",
+    )
+    odo.add_argument(
+        "--revisit",
+        choices=REVISIT_MODES,
+        default=OdometryConfig.revisit,
+        help="take stored keyframes up again when the scanner comes back near them: with "
+        "full-circle scans only (default), always, or never (the thesis method holds no "
+        "keyframes and never revisits)",
     )
     odo.add_argument(
         "--fov-deg",

@@ -12,6 +12,12 @@ eq 3.6: each body-frame translation is turned into the navigation frame by the c
   metres apart still match (the thesis's remark on Weiss et al.), which stops small errors from
   adding up scan after scan; a new keyframe is taken when the motion since the keyframe grows
   past a threshold or the match weakens;
+* revisits old keyframes (with full-circle scanners): when a new keyframe is due, the stored
+  keyframe nearest the current pose (within metres) is tried first, and when the scan matches it
+  well along both axes and the match agrees with the pose so far, that keyframe is taken up again
+  and the scan's pose comes from it. A run that comes back to where it has been then stops
+  adding error there. It is odometry still: no pose before the current one is changed, so a pose
+  can jump by up to ``revisit_correction`` when a revisit corrects it;
 * compensates the in-scan motion of spinning scanners (:func:`ladar_core.deskew.deskew`) with
   each scan's own velocity, estimated by a previous pass over the sequence;
 * skips unusable matches and counts them with their reasons: the scan gets the predicted pose
@@ -37,7 +43,9 @@ from .frames import compose, relative, wrap_angle
 from .matchers.base import Matcher, MatchResult, MotionPrior
 from .scan import Scan
 
-__all__ = ["OdometryConfig", "OdometryResult", "run_odometry", "select_scans"]
+__all__ = ["REVISIT_MODES", "OdometryConfig", "OdometryResult", "run_odometry", "select_scans"]
+
+REVISIT_MODES = ("full-turn", "always", "never")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -59,6 +67,26 @@ class OdometryConfig:
         Turn since the keyframe (degrees) that starts a new keyframe.
     keyframe_quality : float
         A match quality below this starts a new keyframe.
+    revisit : {"full-turn", "always", "never"}
+        When a new keyframe is due, first try the stored keyframe nearest the current pose
+        (needs ``keyframes``): with scanners whose scans close the full circle only (they see
+        the same walls from any heading nearby), with every scanner, or not at all. With the
+        half-circle scanners of the real logs, revisits cost accuracy over short spans more than
+        they gained over long ones (chapter 11), hence the default.
+    revisit_radius : float
+        Largest distance, metres, between the current pose and a stored keyframe's to try it.
+    revisit_rotation_deg : float
+        Largest heading difference, degrees, to try a stored keyframe, for scanners that see less
+        than the full circle (a full-circle scan sees the same walls at any heading).
+    revisit_correction : float
+        Largest change of the current position, metres, that a revisit may make: a match that
+        moves the pose further than this disagrees with the odometry so far and is not used.
+    revisit_correction_deg : float
+        The same for the heading, degrees.
+    revisit_loop_factor : float
+        A stored keyframe is tried only when the path travelled since it was taken is at least
+        this many times its distance: a way back to it, not the keyframe just left behind on a
+        straight way out (holding that one longer is what ``keyframe_translation`` limits).
     predict : bool
         Centre the matcher's search on a constant-velocity prediction, the last step (False: on
         zero motion). The step is not scaled by the time stamps: real logs' stamps jitter and
@@ -93,6 +121,12 @@ class OdometryConfig:
     keyframe_translation: float = 0.3
     keyframe_rotation_deg: float = 10.0
     keyframe_quality: float = 0.3
+    revisit: str = "full-turn"
+    revisit_radius: float = 3.0
+    revisit_rotation_deg: float = 10.0
+    revisit_correction: float = 0.1
+    revisit_correction_deg: float = 2.0
+    revisit_loop_factor: float = 0.0
     predict: bool = True
     prediction_steps: int = 2
     prediction_sigma: float = 0.2
@@ -114,6 +148,20 @@ class OdometryConfig:
         )
         if not (whole and 1 <= self.prediction_steps <= 50):
             raise ValueError(f"Expected prediction_steps in 1-50, got {self.prediction_steps!r}")
+        if self.revisit not in REVISIT_MODES:
+            raise ValueError(f"Expected revisit in {REVISIT_MODES}, got {self.revisit!r}")
+        revisit_limits = (
+            self.revisit_radius,
+            self.revisit_rotation_deg,
+            self.revisit_correction,
+            self.revisit_correction_deg,
+        )
+        if not (
+            self.revisit_radius >= 0
+            and self.revisit_loop_factor >= 0
+            and all(limit > 0 for limit in revisit_limits[1:])
+        ):
+            raise ValueError("Expected a non-negative revisit radius and positive revisit limits")
         if not 0 <= self.deskew_passes <= 5:
             raise ValueError(f"Expected deskew_passes in 0-5, got {self.deskew_passes!r}")
 
@@ -134,6 +182,9 @@ class OdometryResult:
         Whether each scan's pose came from a usable match (the first scan: True).
     keyframe : numpy.ndarray, shape (K,)
         Whether each scan became a reference.
+    revisited : numpy.ndarray, shape (K,)
+        Whether each scan's pose came from a revisited keyframe (its step from the scan before
+        then includes the revisit's correction).
     results : tuple of MatchResult or None
         The match behind each pose (None for the first scan).
     reasons : collections.Counter
@@ -145,6 +196,7 @@ class OdometryResult:
     poses: np.ndarray
     usable: np.ndarray
     keyframe: np.ndarray
+    revisited: np.ndarray
     results: tuple
     reasons: collections.Counter
 
@@ -257,11 +309,17 @@ def run_odometry(
     indices = select_scans(times, stride=config.stride, rate=config.rate)
     if ins is not None:
         scans = _Levelled(scans, ins)
-    result = _single_pass(scans, indices, times, matcher, config, None, progress)
-    if not any(scans[i].scan_period > 0 for i in indices):
-        return result
-    for _ in range(config.deskew_passes):
-        result = _single_pass(scans, indices, times, matcher, config, _own_velocities(result), None)
+    spinning = any(scans[i].scan_period > 0 for i in indices)
+    passes = 1 + (config.deskew_passes if spinning else 0)
+    velocity = None
+    for n in range(passes):
+        # Keyframes are revisited in the last pass only: a revisit's correction is no motion of
+        # the scanner and would spoil the velocities that compensate the next pass's scans.
+        last = n == passes - 1
+        revisit = last and config.keyframes and config.revisit != "never"
+        report = progress if n == 0 else None
+        result = _single_pass(scans, indices, times, matcher, config, velocity, report, revisit)
+        velocity = None if last else _own_velocities(result)
     return result
 
 
@@ -297,12 +355,15 @@ def _own_velocities(result: OdometryResult) -> np.ndarray:
     return own
 
 
-def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress):
-    """One walk over the scans, each compensated with ``scan_velocity`` (K, 3) if given."""
+def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress, revisits):
+    """One walk over the scans, each compensated with ``scan_velocity`` (K, 3) if given, with
+    keyframes revisited if ``revisits``."""
     poses = np.zeros((indices.size, 3))
     usable = np.ones(indices.size, dtype=bool)
     keyframe = np.zeros(indices.size, dtype=bool)
     keyframe[0] = True
+    revisited = np.zeros(indices.size, dtype=bool)
+    travelled = np.zeros(indices.size)  # path length from the first scan, metres
     results: list[MatchResult | None] = [None]
     reasons: collections.Counter = collections.Counter()
 
@@ -312,6 +373,10 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
 
     key_scan, key_pose = prepared(0), poses[0]
     previous_scan = key_scan
+    stored = _Keyframes(indices.size)
+    key_id = stored.add(key_scan, key_pose, 0.0)
+    revisits = revisits and (config.revisit == "always" or key_scan.is_full_turn)
+    max_turn = None if key_scan.is_full_turn else math.radians(config.revisit_rotation_deg)
     recent_steps = collections.deque([np.zeros(3)], maxlen=config.prediction_steps)
     rotation_window = (
         math.pi if config.rotation_window_deg is None else math.radians(config.rotation_window_deg)
@@ -353,12 +418,15 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
                 rescue = matcher.match(previous_scan, scan, rescue_prior)
                 if rescue.usable and (degenerate_allowed or not rescue.degenerate):
                     key_scan, key_pose = previous_scan, poses[k - 1]
+                    key_id = stored.add(key_scan, key_pose, travelled[k - 1])
                     keyframe[k - 1] = True
                     result = rescue
                     break
         results.append(result)
         if result.usable:
             poses[k] = compose(key_pose, result.pose)
+            matched_step = relative(poses[k - 1], poses[k])
+            travelled[k] = travelled[k - 1] + math.hypot(matched_step[0], matched_step[1])
             motion = result.pose
             renew = (
                 not config.keyframes
@@ -366,14 +434,29 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
                 or abs(motion[2]) > math.radians(config.keyframe_rotation_deg)
                 or result.quality < config.keyframe_quality
             )
-            if renew:
+            revisit = None
+            if renew and revisits:
+                revisit = _revisit(
+                    matcher, stored, key_id, scan, poses[k], travelled[k], config, max_turn, sigmas
+                )
+            if revisit is not None:
+                key_id, result = revisit
+                revisited[k] = True
+                key_scan, key_pose = stored.scans[key_id], stored.poses[key_id]
+                poses[k] = compose(key_pose, result.pose)
+                results[-1] = result
+            elif renew:
                 key_scan, key_pose = scan, poses[k]
+                key_id = stored.add(key_scan, key_pose, travelled[k])
                 keyframe[k] = True
         else:
             poses[k] = predicted
             usable[k] = False
             reasons[_reason_kind(result.reason)] += 1
-        recent_steps.append(relative(poses[k - 1], poses[k]))
+            travelled[k] = travelled[k - 1] + math.hypot(step[0], step[1])
+        # The step as matched, without a revisit's correction: a correction is not motion and
+        # must not be extrapolated into the next prediction.
+        recent_steps.append(matched_step if result.usable else relative(poses[k - 1], poses[k]))
         previous_scan = scan
         if progress is not None:
             progress(k + 1)
@@ -383,9 +466,74 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
         poses=poses,
         usable=usable,
         keyframe=keyframe,
+        revisited=revisited,
         results=tuple(results),
         reasons=reasons,
     )
+
+
+class _Keyframes:
+    """The keyframes of one pass with their poses, for revisits (capacity: the scans used)."""
+
+    def __init__(self, capacity: int):
+        self.scans: list[Scan] = []
+        self.poses = np.empty((capacity, 3))
+        self.travelled = np.empty(capacity)
+
+    def add(self, scan: Scan, pose: np.ndarray, travelled: float) -> int:
+        """Store a keyframe with the path length travelled when it was taken; its number."""
+        self.poses[len(self.scans)] = pose
+        self.travelled[len(self.scans)] = travelled
+        self.scans.append(scan)
+        return len(self.scans) - 1
+
+    def nearest(self, pose, travelled, exclude, radius, max_turn, loop_factor):
+        """The stored keyframe nearest ``pose`` within ``radius`` metres (and ``max_turn``
+        radians of heading if given), other than ``exclude``, to which the path travelled since
+        is at least ``loop_factor`` times the distance; None if there is none."""
+        n = len(self.scans)
+        poses = self.poses[:n]
+        distance = np.hypot(poses[:, 0] - pose[0], poses[:, 1] - pose[1])
+        near = (distance <= radius) & (travelled - self.travelled[:n] >= loop_factor * distance)
+        if max_turn is not None:
+            near &= np.abs(wrap_angle(poses[:, 2] - pose[2])) <= max_turn
+        near[exclude] = False
+        import os
+
+        recent = int(os.environ.get("RV_RECENT", "0"))
+        if recent:
+            near[max(0, len(self.scans) - recent) :] = False
+        if not near.any():
+            return None
+        if os.environ.get("RV_SELECT") == "oldest":
+            return int(np.flatnonzero(near)[0])
+        return int(np.flatnonzero(near)[np.argmin(distance[near])])
+
+
+def _revisit(matcher, stored, key_id, scan, pose, travelled, config, max_turn, sigmas):
+    """Match ``scan`` against the stored keyframe nearest its ``pose``: ``(keyframe number,
+    result)`` when the match is usable, well defined along both axes, good enough to hold a
+    keyframe, and moves the pose by no more than the revisit limits; None otherwise."""
+    candidate = stored.nearest(
+        pose, travelled, key_id, config.revisit_radius, max_turn, config.revisit_loop_factor
+    )
+    if candidate is None:
+        return None
+    candidate_pose = stored.poses[candidate]
+    prior = MotionPrior(
+        pose=relative(candidate_pose, pose),
+        rotation_window=math.radians(config.revisit_correction_deg),
+        **sigmas,
+    )
+    result = matcher.match(stored.scans[candidate], scan, prior)
+    if not result.usable or result.degenerate or result.quality < config.keyframe_quality:
+        return None
+    correction = relative(pose, compose(candidate_pose, result.pose))
+    if math.hypot(correction[0], correction[1]) > config.revisit_correction or abs(
+        correction[2]
+    ) > math.radians(config.revisit_correction_deg):
+        return None
+    return candidate, result
 
 
 def _median_step(steps) -> np.ndarray:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import bz2
 import json
+import re
 import subprocess
 import sys
 
@@ -232,6 +233,13 @@ def test_odometry_writes_one_pose_per_scan_starting_at_identity(tmp_path):
     true_rel = relative(truth.poses_2d()[0], truth.poses_2d())
     assert np.hypot(*(est.poses_2d()[-1, :2] - true_rel[-1, :2])) < 0.05
     assert "matched with histogram" in result.stderr
+    # The loop ends 2 m from its start: the keyframes of the way out are taken up again.
+    assert re.search(r"[1-9]\d* revisits", result.stderr), result.stderr
+    never = _ladar("odometry", log, "-o", tmp_path / "never.tum", "--revisit", "never")
+    assert never.returncode == 0, never.stderr
+    assert " 0 revisits" in never.stderr
+    bad = _ladar("odometry", log, "-o", tmp_path / "bad.tum", "--revisit", "sometimes")
+    assert bad.returncode == 2 and "--revisit" in bad.stderr
 
 
 def test_odometry_skips_bad_lines_and_says_so(tmp_path):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -244,3 +245,90 @@ def test_the_prediction_is_the_median_of_the_last_steps(steps, predicted):
 def test_config_rejects_prediction_steps_out_of_range(steps):
     with pytest.raises(ValueError, match="prediction_steps"):
         OdometryConfig(prediction_steps=steps)
+
+
+class _Shuttle:
+    """A stand-in matcher for a scanner that goes 1 m out along x and comes back in 10 cm steps:
+    every match is right but 5 mm off to the left (so that the error adds up), except that a
+    revisit, a match from one of the way out's keyframes before the turn (scans 0, 3 and 6) into
+    a scan on the way back, is also ``revisit_error`` metres off along x. Records which scans
+    were matched."""
+
+    OUT = np.round(np.concatenate([np.arange(0.0, 1.05, 0.1), np.arange(0.9, -0.05, -0.1)]), 9)
+
+    def __init__(self, times, revisit_error=0.0):
+        self.times, self.revisit_error, self.asked = list(times), revisit_error, []
+
+    def match(self, reference, current, prior):
+        i, j = self.times.index(current.time), self.times.index(reference.time)
+        self.asked.append((i, j))
+        x = self.OUT[i] - self.OUT[j]
+        if j < 9 and i > 10:
+            pose = np.array([x + self.revisit_error, 0.005, 0.0])
+            return MatchResult(pose=pose, usable=True, quality=1.0)
+        return MatchResult(pose=np.array([x, 0.005, 0.0]), usable=True, quality=1.0)
+
+
+def _shuttle(revisit="full-turn", revisit_error=0.0):
+    scans = _run(duration=3.0, noise=0.0).scans[: _Shuttle.OUT.size]
+    matcher = _Shuttle([s.time for s in scans], revisit_error)
+    return run_odometry(scans, matcher, _shuttle_config(revisit)), matcher
+
+
+def _shuttle_config(revisit):
+    return OdometryConfig(
+        deskew_passes=0,
+        keyframe_translation=0.25,
+        revisit=revisit,
+        revisit_radius=0.35,
+        revisit_loop_factor=2.0,
+    )
+
+
+def test_a_way_back_revisits_the_keyframes_of_the_way_out():
+    held, _ = _shuttle(revisit="never")
+    back, matcher = _shuttle()
+    assert not held.revisited.any() and back.revisited.any()
+    # Each keyframe taken adds 5 mm to the left; on the way back, the way out's keyframes are
+    # taken up again and no new ones are made.
+    assert held.keyframe.sum() == 7 and back.keyframe.sum() == 4
+    assert held.poses[-1, 1] == pytest.approx(0.03) and back.poses[-1, 1] == pytest.approx(0.005)
+    np.testing.assert_allclose(back.poses[:, 0], _Shuttle.OUT, atol=1e-12)
+    assert any(j < 9 and i > 10 for i, j in matcher.asked)
+
+
+def test_a_revisit_that_disagrees_with_the_odometry_is_not_used():
+    held, _ = _shuttle(revisit="never")
+    refused, matcher = _shuttle(revisit_error=0.3)
+    assert any(j < 9 and i > 10 for i, j in matcher.asked)  # tried, and refused
+    assert not refused.revisited.any()
+    np.testing.assert_array_equal(refused.poses, held.poses)
+    np.testing.assert_array_equal(refused.keyframe, held.keyframe)
+
+
+def test_half_circle_scans_revisit_only_when_asked():
+    scans = [
+        dataclasses.replace(
+            s, angles=s.angles[: s.angles.size // 2], ranges=s.ranges[: s.ranges.size // 2]
+        )
+        for s in _run(duration=3.0, noise=0.0).scans[: _Shuttle.OUT.size]
+    ]
+    assert not scans[0].is_full_turn
+    for mode, expected in [("full-turn", False), ("always", True)]:
+        matcher = _Shuttle([s.time for s in scans])
+        assert run_odometry(scans, matcher, _shuttle_config(mode)).revisited.any() == expected
+
+
+@pytest.mark.parametrize(
+    "settings",
+    [
+        {"revisit": True},
+        {"revisit": "sometimes"},
+        {"revisit_radius": -1.0},
+        {"revisit_correction": 0.0},
+        {"revisit_loop_factor": -0.5},
+    ],
+)
+def test_config_rejects_bad_revisit_settings(settings):
+    with pytest.raises(ValueError, match="revisit"):
+        OdometryConfig(**settings)
