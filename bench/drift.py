@@ -3,7 +3,10 @@
 Each run: the ANT-like room, the LD-OEM 1000 model at 10 Hz with 2 cm range noise and in-scan
 motion, along the built-in ant-loop and the four quadrotor profiles flown level (their x, y and
 yaw; the 3D attitude effects are the subject of chapter 6). Drift is the final position and
-heading error, anchored at the first pose, divided by the run's duration in minutes.
+heading error, anchored at the first pose, divided by the run's duration in minutes; the worst
+position error along the run is given beside it, since keyframe revisits (which the default
+odometry makes with these full-circle scans, and the second row does not) can pull the final
+pose back towards the first.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ from ladar_core.trajectory import builtin_trajectory
 
 CONFIGS = {
     "histogram": ("histogram", {}, OdometryConfig()),
+    "histogram, no revisits": ("histogram", {}, OdometryConfig(revisit="never")),
     "thesis (filter 10)": (
         "thesis",
         {"filter_setting": 10},
@@ -78,14 +82,14 @@ def main(argv=None) -> int:
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(json.dumps({"runs": runs}, indent=2) + "\n")
     print(
-        f"{'run':<10} {'matcher':<20} {'cm/min mean':>11} {'max':>6} {'deg/min mean':>12} "
+        f"{'run':<10} {'matcher':<24} {'cm/min mean':>11} {'max':>6} {'deg/min mean':>12} "
         f"{'max':>6} {'worst cm':>8} {'ms/scan':>8}"
     )
     for run in runs:
         for label in CONFIGS:
             r = run[label]
             print(
-                f"{run['run']:<10} {label:<20} {r['position_drift_cm_per_min_mean']:>11.2f} "
+                f"{run['run']:<10} {label:<24} {r['position_drift_cm_per_min_mean']:>11.2f} "
                 f"{r['position_drift_cm_per_min_max']:>6.2f} "
                 f"{r['heading_drift_deg_per_min_mean']:>12.3f} "
                 f"{r['heading_drift_deg_per_min_max']:>6.3f} "

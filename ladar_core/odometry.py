@@ -498,15 +498,8 @@ class _Keyframes:
         if max_turn is not None:
             near &= np.abs(wrap_angle(poses[:, 2] - pose[2])) <= max_turn
         near[exclude] = False
-        import os
-
-        recent = int(os.environ.get("RV_RECENT", "0"))
-        if recent:
-            near[max(0, len(self.scans) - recent) :] = False
         if not near.any():
             return None
-        if os.environ.get("RV_SELECT") == "oldest":
-            return int(np.flatnonzero(near)[0])
         return int(np.flatnonzero(near)[np.argmin(distance[near])])
 
 

@@ -133,16 +133,19 @@ def test_ablation_covers_every_variant_and_its_baseline_is_the_table_row(results
 
 
 @pytest.mark.notebook
-def test_refinement_and_deskewing_carry_the_improved_matcher(results):
-    # Measured in quick mode on Profile 1: without refinement x 11.5, without de-skewing x 14.9,
-    # with the thesis's odometry x 17.7 the full matcher's drift.
+def test_deskewing_and_the_odometry_carry_the_improved_matcher(results):
+    # Measured in quick mode on Profile 1 (its first 15 s, the way out only): without de-skewing
+    # x 5.6, with the thesis's odometry x 13 the full matcher's drift. On the way out there is
+    # nothing to come back to, and holding keyframes metres behind costs a little: without the
+    # revisits x 0.68; they also stand in for the refinement there (without it x 0.40), which
+    # the Intel log needs (the next test).
     ablation = {key: rec["profile1"] for key, rec in results["ablation"].items()}
     full = ablation["full"]["drift_cm_per_min"]
-    assert ablation["no_refine"]["drift_cm_per_min"] > 3 * full
-    assert ablation["no_deskew"]["drift_cm_per_min"] > 5 * full
+    assert ablation["no_deskew"]["drift_cm_per_min"] > 3 * full
     assert ablation["thesis_odometry"]["drift_cm_per_min"] > 5 * full
     heading = ablation["full"]["heading_drift_deg_per_min"]
-    assert ablation["no_refine"]["heading_drift_deg_per_min"] > 3 * heading
+    assert ablation["no_deskew"]["heading_drift_deg_per_min"] > 3 * heading
+    assert ablation["no_revisits"]["drift_cm_per_min"] != pytest.approx(full, rel=0.1)
     # The rotation window changes nothing here: the prediction's weight already keeps the search
     # near the predicted turn (measured: identical to the digit).
     assert ablation["no_rotation_window"]["drift_cm_per_min"] == pytest.approx(full, rel=0.2)
@@ -157,6 +160,11 @@ def test_refinement_is_worth_it_on_the_intel_log_too(logs):
         assert table_row[key] == value, key
     # Measured: 9.8 cm without refinement against 3.8 cm.
     assert ablation["no_refine"]["intel"]["translation_m"] > 1.5 * full["translation_m"]
-    for key, rec in ablation.items():
-        if key != "no_deskew":
+    # De-skewing and revisits do nothing on the log's half-circle scans without a sweep time.
+    assert {key for key, rec in ablation.items() if "intel" not in rec} == {
+        "no_deskew",
+        "no_revisits",
+    }
+    for rec in ablation.values():
+        if "intel" in rec:
             assert rec["intel"]["relations"] == full["relations"]
