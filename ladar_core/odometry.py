@@ -417,9 +417,10 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
             for rescue_prior, degenerate_allowed in rescues:
                 rescue = matcher.match(previous_scan, scan, rescue_prior)
                 if rescue.usable and (degenerate_allowed or not rescue.degenerate):
-                    key_scan, key_pose = previous_scan, poses[k - 1]
-                    key_id = stored.add(key_scan, key_pose, travelled[k - 1])
-                    keyframe[k - 1] = True
+                    if key_scan is not previous_scan:  # else it is stored already
+                        key_scan, key_pose = previous_scan, poses[k - 1]
+                        key_id = stored.add(key_scan, key_pose, travelled[k - 1])
+                        keyframe[k - 1] = True
                     result = rescue
                     break
         results.append(result)

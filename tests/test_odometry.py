@@ -207,6 +207,18 @@ def test_a_failed_match_is_retried_from_the_previous_scan_with_no_motion_predict
         assert result.keyframe[4]  # the previous scan became the reference
 
 
+def test_a_rescue_from_the_keyframe_itself_stores_it_once():
+    scans = _run(duration=1.0, noise=0.0).scans[:8]
+    matcher = _Scripted([s.time for s in scans], bad=5)
+    # Every step renews the keyframe, so the previous scan is the keyframe when scan 5 fails
+    # (before the fix it was stored twice, one more keyframe than there are scans).
+    config = OdometryConfig(deskew_passes=0, keyframe_translation=0.04, revisit="never")
+    result = run_odometry(scans, matcher, config)
+    assert [j for i, j, _ in matcher.asked if i == 5] == [4, 4]  # the keyframe, then no motion
+    assert result.usable.all() and result.keyframe.all() and not result.revisited.any()
+    np.testing.assert_allclose(result.poses[5], [0.45, 0.0, 0.0], atol=1e-12)
+
+
 def test_without_a_prediction_the_fallback_already_predicts_no_motion_and_is_not_repeated():
     scans = _run(duration=1.0, noise=0.0).scans[:8]
     matcher = _Scripted([s.time for s in scans], bad=5)
