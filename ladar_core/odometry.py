@@ -70,9 +70,10 @@ class OdometryConfig:
     revisit : {"full-turn", "always", "never"}
         When a new keyframe is due, first try the stored keyframe nearest the current pose
         (needs ``keyframes``): with scanners whose scans close the full circle only (they see
-        the same walls from any heading nearby), with every scanner, or not at all. With the
-        half-circle scanners of the real logs, revisits cost accuracy over short spans more than
-        they gained over long ones (chapter 11), hence the default.
+        the same walls from any heading nearby), with every scanner, or not at all. On the
+        half-circle Intel and ACES logs, revisiting made the relation error over spans up to
+        10 s worse by 14-15 % while the error over all relations fell by 10-30 %: the default
+        keeps the short-span accuracy there.
     revisit_radius : float
         Largest distance, metres, between the current pose and a stored keyframe's to try it.
     revisit_rotation_deg : float
@@ -85,8 +86,10 @@ class OdometryConfig:
         The same for the heading, degrees.
     revisit_loop_factor : float
         A stored keyframe is tried only when the path travelled since it was taken is at least
-        this many times its distance: a way back to it, not the keyframe just left behind on a
-        straight way out (holding that one longer is what ``keyframe_translation`` limits).
+        this many times its distance (2, say: only on a way back to it, not the keyframe just
+        left behind on a straight way out). With 0, any stored keyframe: one metres behind is
+        held again while it still matches, which cuts the links in the chain of keyframes; on
+        the simulated flights that lowered the drift more than the longer matches cost.
     predict : bool
         Centre the matcher's search on a constant-velocity prediction, the last step (False: on
         zero motion). The step is not scaled by the time stamps: real logs' stamps jitter and
