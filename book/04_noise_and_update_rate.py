@@ -441,8 +441,8 @@ table_of(
 # thesis's estimator had no in-scan compensation and reports errors below ours, so its simulated
 # scans were most likely taken from one pose each, and its figures are reproduced here that way.
 # The rate trend of Fig 4.3 holds on both kinds of scan at 5 Hz. The improved matcher (green),
-# which estimates each scan's velocity and undoes the shear, stays at centimetres on the real
-# kind of scan.
+# which estimates each scan's velocity and undoes the shear, stays within a centimetre on the
+# real kind of scan.
 #
 # ## Update rate on Profile 3 (Fig 4.4)
 
@@ -829,7 +829,8 @@ write_results(RESULTS_DIR, "04_noise_and_update_rate", results)
 #   turn. The thesis-exact matcher still drifts several times faster than the thesis reports.
 # * With real in-scan motion the same matcher drifts about three times more again, by a heading
 #   bias the rates do not cure; the thesis's simulation most likely drew snapshot scans. The
-#   improved matcher, which compensates in-scan motion, stays at centimetres at 10 and 5 Hz.
+#   improved matcher, which compensates in-scan motion, stays within a centimetre at 10 and
+#   5 Hz.
 # * The 1 Hz failure of Fig 4.5 is the 4 m modulo window: steps over 2 m come out 4 m short in
 #   every trial while the heading stays right; our 1.6 m/s flight does not show it, the same
 #   flight 1.3 times faster does, at the thesis's 9–10 s.

@@ -545,7 +545,7 @@ stats_table(improved, "Improved matcher: errors at the end over the trials")
 # %% [markdown]
 # Left column Profile 4, right column Profile 1; from top to bottom x, y and heading (note the
 # scales: centimetres and tenths of a degree). In the room (Profile 1) the improved matcher ends
-# within a few centimetres and 0.2° in 2D and 3D alike: de-skewing and the refinement against
+# within a centimetre and 0.2° in 2D and 3D alike: de-skewing and the refinement against
 # line fits take out most of what in-scan motion and tilt put in. What tilt leaves shows in the
 # x panel: in 3D (orange) the error wanders 1–2 cm off while the vehicle leans, and levelled
 # by the attitude (green) it follows the 2D run (blue) again — levelling removes the stretch of

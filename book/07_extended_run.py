@@ -407,8 +407,9 @@ table.style.format("{:.1f}", na_rep="—").set_caption(
 # with each other: 1.03° after 3.93 min is 0.26° per minute, not the "one degree per minute" it
 # reads off the figure; as a signed mean ours is close to the first, as a magnitude to the
 # second. The realistic scans, taken along the revolution, drift by metres and tens of degrees,
-# as in chapter 6; the improved matcher ends within decimetres (its largest error is along the
-# hallway, chapter 8) and a fraction of a degree.
+# as in chapter 6; the improved matcher ends within a few centimetres and hundredths of a degree:
+# the flight comes back through the room again and again, and the odometry takes up the keyframes
+# it stored on the earlier passes (its revisits) instead of adding new links to its chain.
 
 # %%
 bounded = stats["bounded_snapshot"]
@@ -515,4 +516,5 @@ write_results(RESULTS_DIR, "07_extended_run", results)
 # * The thesis's heading numbers disagree with each other (1.03° after 3.93 min is 0.26°/min,
 #   not 1°/min); the table gives ours both ways.
 # * On realistic scans the thesis's matcher drifts by metres; the improved matcher, with
-#   prediction, keyframes and de-skewing, ends within decimetres.
+#   prediction, keyframes (revisited on every later pass through the room) and de-skewing, ends
+#   within centimetres.

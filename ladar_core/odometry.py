@@ -15,7 +15,8 @@ eq 3.6: each body-frame translation is turned into the navigation frame by the c
 * revisits old keyframes (with full-circle scanners): when a new keyframe is due, the stored
   keyframe nearest the current pose (within metres) is tried first, and when the scan matches it
   well along both axes and the match agrees with the pose so far, that keyframe is taken up again
-  and the scan's pose comes from it. A run that comes back to where it has been then stops
+  (and held until the motion from it grows by the keyframe span past where it was taken up) and
+  the scan's pose comes from it. A run that comes back to where it has been then stops
   adding error there. It is odometry still: no pose before the current one is changed, so a pose
   can jump by up to ``revisit_correction`` when a revisit corrects it;
 * compensates the in-scan motion of spinning scanners (:func:`ladar_core.deskew.deskew`) with
@@ -72,8 +73,8 @@ class OdometryConfig:
         (needs ``keyframes``): with scanners whose scans close the full circle only (they see
         the same walls from any heading nearby), with every scanner, or not at all. On the
         half-circle Intel and ACES logs, revisiting made the relation error over spans up to
-        10 s worse by 14-15 % while the error over all relations fell by 10-30 %: the default
-        keeps the short-span accuracy there.
+        10 s worse by 14 and 18 % while the error over all relations fell by 49 and 1 %: the
+        default keeps the short-span accuracy there.
     revisit_radius : float
         Largest distance, metres, between the current pose and a stored keyframe's to try it.
     revisit_rotation_deg : float
@@ -375,6 +376,9 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
         return raw if scan_velocity is None else deskew(raw, scan_velocity[k])
 
     key_scan, key_pose = prepared(0), poses[0]
+    # How far the keyframe already was when it was taken (up again): a revisited keyframe is
+    # renewed once the motion grows past that by the keyframe span, not at once.
+    key_reach, key_turn = 0.0, 0.0
     previous_scan = key_scan
     stored = _Keyframes(indices.size)
     key_id = stored.add(key_scan, key_pose, 0.0)
@@ -422,6 +426,7 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
                 if rescue.usable and (degenerate_allowed or not rescue.degenerate):
                     if key_scan is not previous_scan:  # else it is stored already
                         key_scan, key_pose = previous_scan, poses[k - 1]
+                        key_reach, key_turn = 0.0, 0.0
                         key_id = stored.add(key_scan, key_pose, travelled[k - 1])
                         keyframe[k - 1] = True
                     result = rescue
@@ -434,8 +439,8 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
             motion = result.pose
             renew = (
                 not config.keyframes
-                or math.hypot(motion[0], motion[1]) > config.keyframe_translation
-                or abs(motion[2]) > math.radians(config.keyframe_rotation_deg)
+                or math.hypot(motion[0], motion[1]) > key_reach + config.keyframe_translation
+                or abs(motion[2]) > key_turn + math.radians(config.keyframe_rotation_deg)
                 or result.quality < config.keyframe_quality
             )
             revisit = None
@@ -447,10 +452,15 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
                 key_id, result = revisit
                 revisited[k] = True
                 key_scan, key_pose = stored.scans[key_id], stored.poses[key_id]
+                key_reach, key_turn = (
+                    math.hypot(result.pose[0], result.pose[1]),
+                    abs(result.pose[2]),
+                )
                 poses[k] = compose(key_pose, result.pose)
                 results[-1] = result
             elif renew:
                 key_scan, key_pose = scan, poses[k]
+                key_reach, key_turn = 0.0, 0.0
                 key_id = stored.add(key_scan, key_pose, travelled[k])
                 keyframe[k] = True
         else:
