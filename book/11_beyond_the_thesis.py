@@ -697,8 +697,9 @@ plt.show()
 # Look at how early each curve leaves the bottom of the plot. The thesis-exact matcher's error
 # grows from the first seconds, in steps where single matches go wrong, and by metres once a
 # trial has picked a wrong turn; point-to-point ICP grows steadily; the other three stay at
-# centimetres, the improved histogram matcher with a step where the flight turns into the
-# hallway (about 18 s into the full flight).
+# centimetres, the improved histogram matcher with a rise where the flight turns into the
+# hallway (about 18 s into the full flight) that its keyframe revisits take back on the way home
+# through the room.
 
 # %% [markdown]
 # ## The ablation: each improvement switched off in turn
