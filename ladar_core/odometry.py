@@ -154,8 +154,7 @@ class OdometryConfig:
             raise ValueError(f"Expected prediction_steps in 1-50, got {self.prediction_steps!r}")
         if self.revisit not in REVISIT_MODES:
             raise ValueError(f"Expected revisit in {REVISIT_MODES}, got {self.revisit!r}")
-        revisit_limits = (
-            self.revisit_radius,
+        turns_and_correction = (
             self.revisit_rotation_deg,
             self.revisit_correction,
             self.revisit_correction_deg,
@@ -163,7 +162,7 @@ class OdometryConfig:
         if not (
             self.revisit_radius >= 0
             and self.revisit_loop_factor >= 0
-            and all(limit > 0 for limit in revisit_limits[1:])
+            and all(limit > 0 for limit in turns_and_correction)
         ):
             raise ValueError("Expected a non-negative revisit radius and positive revisit limits")
         if not 0 <= self.deskew_passes <= 5:
@@ -320,7 +319,7 @@ def run_odometry(
         # Keyframes are revisited in the last pass only: a revisit's correction is no motion of
         # the scanner and would spoil the velocities that compensate the next pass's scans.
         last = n == passes - 1
-        revisit = last and config.keyframes and config.revisit != "never"
+        revisit = last and config.keyframes and _revisits(config.revisit, scans[indices[0]])
         report = progress if n == 0 else None
         result = _single_pass(scans, indices, times, matcher, config, velocity, report, revisit)
         velocity = None if last else _own_velocities(result)
@@ -346,6 +345,11 @@ class _Levelled:
         return self._done[index]
 
 
+def _revisits(mode: str, scan: Scan) -> bool:
+    """Whether the ``revisit`` mode revisits keyframes of scans like ``scan``."""
+    return mode == "always" or (mode == "full-turn" and scan.is_full_turn)
+
+
 def _own_velocities(result: OdometryResult) -> np.ndarray:
     """Each used scan's velocity during its own acquisition: the step to the next used scan over
     the time between them (the last scan keeps the one before), shape (K, 3)."""
@@ -367,7 +371,7 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
     keyframe = np.zeros(indices.size, dtype=bool)
     keyframe[0] = True
     revisited = np.zeros(indices.size, dtype=bool)
-    travelled = np.zeros(indices.size)  # path length from the first scan, metres
+    travelled = 0.0  # path length from the first scan to the last one done, metres
     results: list[MatchResult | None] = [None]
     reasons: collections.Counter = collections.Counter()
 
@@ -375,15 +379,13 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
         raw = scans[indices[k]]
         return raw if scan_velocity is None else deskew(raw, scan_velocity[k])
 
-    key_scan, key_pose = prepared(0), poses[0]
+    stored = _Keyframes(indices.size)
+    key_id = stored.add(prepared(0), poses[0], travelled)
     # How far the keyframe already was when it was taken (up again): a revisited keyframe is
     # renewed once the motion grows past that by the keyframe span, not at once.
     key_reach, key_turn = 0.0, 0.0
-    previous_scan = key_scan
-    stored = _Keyframes(indices.size)
-    key_id = stored.add(key_scan, key_pose, 0.0)
-    revisits = revisits and (config.revisit == "always" or key_scan.is_full_turn)
-    max_turn = None if key_scan.is_full_turn else math.radians(config.revisit_rotation_deg)
+    previous_scan = stored.scans[key_id]
+    max_turn = None if previous_scan.is_full_turn else math.radians(config.revisit_rotation_deg)
     recent_steps = collections.deque([np.zeros(3)], maxlen=config.prediction_steps)
     rotation_window = (
         math.pi if config.rotation_window_deg is None else math.radians(config.rotation_window_deg)
@@ -400,6 +402,7 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
         scan = prepared(k)
         step = _median_step(recent_steps) if config.predict else np.zeros(3)
         predicted = compose(poses[k - 1], step)
+        key_scan, key_pose = stored.scans[key_id], stored.poses[key_id]
         prior = MotionPrior(
             pose=relative(key_pose, predicted), rotation_window=rotation_window, **sigmas
         )
@@ -425,9 +428,9 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
                 rescue = matcher.match(previous_scan, scan, rescue_prior)
                 if rescue.usable and (degenerate_allowed or not rescue.degenerate):
                     if key_scan is not previous_scan:  # else it is stored already
-                        key_scan, key_pose = previous_scan, poses[k - 1]
+                        key_id = stored.add(previous_scan, poses[k - 1], travelled)
+                        key_pose = stored.poses[key_id]
                         key_reach, key_turn = 0.0, 0.0
-                        key_id = stored.add(key_scan, key_pose, travelled[k - 1])
                         keyframe[k - 1] = True
                     result = rescue
                     break
@@ -435,7 +438,7 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
         if result.usable:
             poses[k] = compose(key_pose, result.pose)
             matched_step = relative(poses[k - 1], poses[k])
-            travelled[k] = travelled[k - 1] + math.hypot(matched_step[0], matched_step[1])
+            travelled += math.hypot(matched_step[0], matched_step[1])
             motion = result.pose
             renew = (
                 not config.keyframes
@@ -446,28 +449,26 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
             revisit = None
             if renew and revisits:
                 revisit = _revisit(
-                    matcher, stored, key_id, scan, poses[k], travelled[k], config, max_turn, sigmas
+                    matcher, stored, key_id, scan, poses[k], travelled, config, max_turn, sigmas
                 )
             if revisit is not None:
                 key_id, result = revisit
                 revisited[k] = True
-                key_scan, key_pose = stored.scans[key_id], stored.poses[key_id]
                 key_reach, key_turn = (
                     math.hypot(result.pose[0], result.pose[1]),
                     abs(result.pose[2]),
                 )
-                poses[k] = compose(key_pose, result.pose)
+                poses[k] = compose(stored.poses[key_id], result.pose)
                 results[-1] = result
             elif renew:
-                key_scan, key_pose = scan, poses[k]
+                key_id = stored.add(scan, poses[k], travelled)
                 key_reach, key_turn = 0.0, 0.0
-                key_id = stored.add(key_scan, key_pose, travelled[k])
                 keyframe[k] = True
         else:
             poses[k] = predicted
             usable[k] = False
             reasons[_reason_kind(result.reason)] += 1
-            travelled[k] = travelled[k - 1] + math.hypot(step[0], step[1])
+            travelled += math.hypot(step[0], step[1])
         # The step as matched, without a revisit's correction: a correction is not motion and
         # must not be extrapolated into the next prediction.
         recent_steps.append(matched_step if result.usable else relative(poses[k - 1], poses[k]))
@@ -536,9 +537,10 @@ def _revisit(matcher, stored, key_id, scan, pose, travelled, config, max_turn, s
     if not result.usable or result.degenerate or result.quality < config.keyframe_quality:
         return None
     correction = relative(pose, compose(candidate_pose, result.pose))
-    if math.hypot(correction[0], correction[1]) > config.revisit_correction or abs(
-        correction[2]
-    ) > math.radians(config.revisit_correction_deg):
+    moved = math.hypot(correction[0], correction[1])
+    if moved > config.revisit_correction or abs(correction[2]) > math.radians(
+        config.revisit_correction_deg
+    ):
         return None
     return candidate, result
 
