@@ -70,3 +70,12 @@ def test_parabolic_offset_on_a_parabola_and_its_bounds():
     assert parabolic_offset(0.0, 1.0, 10.0) == 0.0  # no maximum at the centre: not convex down
     assert parabolic_offset(2.0, 1.0, -1.0) == -0.5  # vertex 1.5 bins left: clipped to half a bin
     assert parabolic_offset(-1.0, 1.0, 2.0) == 0.5
+
+
+def test_soft_histogram_refuses_non_finite_values_and_mismatched_weights():
+    with pytest.raises(ValueError, match="2 that are not"):
+        soft_circular_histogram([0.5, np.nan, np.inf, 1.0], 4.0, 400)
+    with pytest.raises(ValueError, match="1 that are not"):
+        soft_circular_histogram([0.5, 1.0], 4.0, 400, [1.0, np.nan])
+    with pytest.raises(ValueError, match="weights of shape"):
+        soft_circular_histogram([0.5, 1.0], 4.0, 400, [1.0, 2.0, 3.0])

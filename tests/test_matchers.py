@@ -371,17 +371,20 @@ def test_a_reference_reused_as_keyframe_gives_the_match_from_scratch():
 
 
 def test_the_closed_form_3x3_solve_and_2x2_eigen_agree_with_lapack():
-    from ladar_core.matchers.histogram import _eigh_2x2, _solve_3x3
+    from ladar_core.matchers.histogram import _eigh_2x2
+    from ladar_core.matchers.kernels import _solve_damped
 
     rng = np.random.default_rng(12)
+    damping = np.diag([1.0, 1.0, 0.0])
     for _ in range(500):
         a = rng.normal(size=(3, 6))
         h = a @ a.T * 10 ** rng.uniform(-3, 5)
         h[2, 2] *= 10 ** rng.uniform(-4, 4)
         g = rng.normal(size=3)
-        expected = np.linalg.solve(h, g)
+        d = float(rng.choice([0.0, 1e-6 * h.trace()]))
+        expected = -np.linalg.solve(h + d * damping, g)
         np.testing.assert_allclose(
-            _solve_3x3(h, g), expected, rtol=1e-9, atol=1e-12 * abs(expected).max()
+            _solve_damped(h, g, d), expected, rtol=1e-9, atol=1e-12 * abs(expected).max()
         )
         values, vectors = _eigh_2x2(h[:2, :2])
         np.testing.assert_allclose(
@@ -389,8 +392,8 @@ def test_the_closed_form_3x3_solve_and_2x2_eigen_agree_with_lapack():
         )
         np.testing.assert_allclose(h[:2, :2] @ vectors, vectors * values, atol=1e-9 * values.max())
         np.testing.assert_allclose(vectors.T @ vectors, np.eye(2), atol=1e-12)
-    # Not a positive diagonal, or singular once scaled: LAPACK's answer (or its error).
+    # A normal matrix (positive semi-definite) without a positive diagonal, or singular once
+    # scaled, has no solution: NaN, which the refinement reports as singular.
     odd = np.array([[0.0, 1.0, 0.0], [1.0, 2.0, 0.0], [0.0, 0.0, 3.0]])
-    np.testing.assert_allclose(_solve_3x3(odd, np.ones(3)), np.linalg.solve(odd, np.ones(3)))
-    with pytest.raises(np.linalg.LinAlgError):
-        _solve_3x3(np.ones((3, 3)), np.ones(3))
+    assert np.isnan(_solve_damped(odd, np.ones(3), 0.0)).all()
+    assert np.isnan(_solve_damped(np.ones((3, 3)), np.ones(3), 0.0)).all()

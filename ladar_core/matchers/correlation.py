@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import kernels
+
 __all__ = [
     "circular_correlation",
     "circular_histogram",
@@ -61,27 +63,21 @@ def soft_circular_histogram(values, period: float, bins: int, weights=None) -> n
     -------
     numpy.ndarray, shape (bins,) or (rows, bins)
     """
-    values = np.asarray(values, dtype=float)
+    values = np.asarray(values, dtype=np.float64)
     rows = values.reshape(-1, values.shape[-1]) if values.ndim else values.reshape(1, 1)
-    position = rows * (bins / period)
-    lower = np.floor(position)
-    frac = position - lower
-    # Wrap the bin numbers into [0, bins) in floating point (whole numbers, exact), which is
-    # several times cheaper than np.mod on the positions or on integers.
-    lower -= bins * np.floor(lower / bins)
-    lower_bin = lower.astype(np.intp)
-    upper_bin = lower_bin + 1
-    upper_bin[upper_bin == bins] = 0
-    if rows.shape[0] > 1:
-        offset = (np.arange(rows.shape[0]) * bins)[:, None]
-        lower_bin += offset
-        upper_bin += offset
-    w = np.ones_like(frac) if weights is None else np.asarray(weights, float).reshape(rows.shape)
-    total = rows.shape[0] * bins
-    upper_weight = w * frac
-    hist = np.bincount(lower_bin.ravel(), weights=(w - upper_weight).ravel(), minlength=total)
-    hist += np.bincount(upper_bin.ravel(), weights=upper_weight.ravel(), minlength=total)
-    return hist if values.ndim <= 1 else hist.reshape(rows.shape[0], bins)
+    if weights is None:
+        w = np.ones_like(rows)
+    else:
+        w = np.asarray(weights, dtype=np.float64)
+        if w.shape != values.shape:
+            raise ValueError(f"Expected weights of shape {values.shape}, got {w.shape}")
+        w = w.reshape(rows.shape)
+    hist, non_finite = kernels.soft_histograms(
+        np.ascontiguousarray(rows), float(period), int(bins), np.ascontiguousarray(w)
+    )
+    if non_finite:
+        raise ValueError(f"Expected finite values and weights, got {non_finite} that are not")
+    return hist[0] if values.ndim <= 1 else hist
 
 
 def gaussian_spectrum(bins: int, sigma_bins: float) -> np.ndarray:

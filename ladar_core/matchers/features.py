@@ -11,11 +11,11 @@ says whether the point lies on a wall at all.
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 
 from ..scan import Scan
+from . import kernels
 
 __all__ = ["LocalGeometry", "local_geometry", "split_runs"]
 
@@ -58,32 +58,23 @@ def split_runs(points: np.ndarray, bearings: np.ndarray, *, gap_factor: float, m
     ``max(min_gap, gap_factor * r * dtheta)`` (``r`` the nearer range, ``dtheta`` their angular
     spacing), i.e. when the surface between them is not seen at a grazing angle or through a gap.
 
+    Parameters
+    ----------
+    points : numpy.ndarray, shape (m, 2)
+        Points in scan order, sensor frame, metres.
+    bearings : numpy.ndarray, shape (m,)
+        Their beam angles, radians.
+
     Returns
     -------
     numpy.ndarray, shape (m,)
         Stretch index per point.
     """
-    return _runs(points, bearings, _steps(points), gap_factor, min_gap)
-
-
-def _steps(points: np.ndarray) -> np.ndarray:
-    """Distances between consecutive points, shape (m - 1,)."""
-    d = points[1:] - points[:-1]
-    dx, dy = d[:, 0], d[:, 1]
-    return np.sqrt(dx * dx + dy * dy)
-
-
-def _runs(points, bearings, steps, gap_factor, min_gap, ranges=None) -> np.ndarray:
-    if len(points) == 0:
-        return np.zeros(0, dtype=np.intp)
-    if ranges is None:
-        x, y = points[:, 0], points[:, 1]
-        ranges = np.sqrt(x * x + y * y)
-    near = np.minimum(ranges[:-1], ranges[1:])
-    limit = np.maximum(min_gap, gap_factor * near * np.abs(np.diff(bearings)))
-    run = np.zeros(len(points), dtype=np.intp)
-    np.cumsum(steps > limit, out=run[1:])
-    return run
+    points = np.ascontiguousarray(np.asarray(points, dtype=np.float64).reshape(-1, 2))
+    ranges = np.hypot(points[:, 0], points[:, 1])
+    bearings = np.ascontiguousarray(bearings, dtype=np.float64)
+    run, _ = kernels.stretches(points, ranges, bearings, float(gap_factor), float(min_gap))
+    return run.astype(np.intp, copy=False)
 
 
 def local_geometry(
@@ -123,55 +114,30 @@ def local_geometry(
     LocalGeometry
     """
     valid = scan.valid
-    pts = scan.points() if points is None else np.asarray(points, dtype=float)
+    pts = scan.points() if points is None else np.ascontiguousarray(points, dtype=np.float64)
     bearings = scan.angles[valid]
-    m = len(pts)
-    closed = scan.is_full_turn
-    steps = _steps(pts)
-    ranges = scan.ranges[valid] if points is None else None
-    run = _runs(pts, bearings, steps, gap_factor, min_gap, ranges)
-    if m == 0:
-        empty = np.zeros(0)
-        return LocalGeometry(pts, bearings, empty, np.zeros((0, 2)), empty, run, closed)
-    # Each point's neighbourhood is a contiguous index range [lo, hi): at most half_window points
-    # on each side, in the same stretch, within max_extent of arc length. Sums over the ranges
-    # come from cumulative sums, so the fits cost O(m) whatever the window.
-    index = np.arange(m)
-    arc = np.zeros(m)
-    np.cumsum(steps, out=arc[1:])
-    arc += run * (2.0 * max_extent + 1.0)
-    lo = np.maximum(np.searchsorted(arc, arc - max_extent, side="left"), index - half_window)
-    hi = np.minimum(np.searchsorted(arc, arc + max_extent, side="right"), index + half_window + 1)
-    count = hi - lo
-    x = pts[:, 0] - pts[:, 0].mean()
-    y = pts[:, 1] - pts[:, 1].mean()
-    moments = np.zeros((5, m + 1))
-    moments[0, 1:] = x
-    moments[1, 1:] = y
-    np.multiply(x, x, out=moments[2, 1:])
-    np.multiply(y, y, out=moments[3, 1:])
-    np.multiply(x, y, out=moments[4, 1:])
-    np.cumsum(moments, axis=1, out=moments)
-    sx, sy, sxx, syy, sxy = np.take(moments, hi, axis=1) - np.take(moments, lo, axis=1)
-    cxx = sxx - sx * sx / count
-    cyy = syy - sy * sy / count
-    cxy = sxy - sx * sy / count
-    orientation = 0.5 * np.arctan2(2.0 * cxy, cxx - cyy)
-    half_trace = 0.5 * (cxx + cyy)
-    half_difference = 0.5 * (cxx - cyy)
-    spread = np.sqrt(half_difference * half_difference + cxy * cxy)
-    linearity = np.divide(spread, half_trace, out=np.zeros(m), where=half_trace > 0)
-    # Orient each line along the scan order (from its first neighbour to its last).
-    cos_o, sin_o = np.cos(orientation), np.sin(orientation)
-    last = hi - 1
-    forward = cos_o * (np.take(x, last) - np.take(x, lo)) + sin_o * (
-        np.take(y, last) - np.take(y, lo)
+    if pts.shape != (bearings.size, 2):
+        raise ValueError(
+            f"Expected points of shape ({bearings.size}, 2), one per valid beam, got {pts.shape}"
+        )
+    ranges = scan.ranges[valid] if points is None else np.hypot(pts[:, 0], pts[:, 1])
+    direction, normal, weight, run = kernels.line_fits(
+        pts,
+        ranges,
+        bearings,
+        int(half_window),
+        float(max_extent),
+        float(gap_factor),
+        float(min_gap),
+        int(min_neighbours),
+        float(min_linearity),
     )
-    backward = forward < 0
-    sign = np.where(backward, -1.0, 1.0)
-    angle = orientation + np.where(backward, math.pi, 0.0)
-    angle = np.where(angle < 0.0, angle + 2.0 * math.pi, angle)
-    on_line = (count >= min_neighbours) & (linearity >= min_linearity)
-    weight = np.where(on_line, np.minimum(linearity, 1.0), 0.0)
-    normal = np.column_stack([-sign * sin_o, sign * cos_o])
-    return LocalGeometry(pts, bearings, angle, normal, weight, run, closed)
+    return LocalGeometry(
+        pts,
+        bearings,
+        direction,
+        normal,
+        weight,
+        run.astype(np.intp, copy=False),
+        scan.is_full_turn,
+    )

@@ -36,6 +36,7 @@ import numpy as np
 from ..filters import check_filter_setting, moving_average
 from ..frames import wrap_angle
 from ..scan import Scan
+from . import kernels
 from .base import Matcher, MatchResult, MotionPrior, configured
 from .correlation import gaussian_spectrum, parabolic_offset, soft_circular_histogram
 from .features import LocalGeometry, local_geometry
@@ -159,7 +160,7 @@ class _Prepared:
 class _ReferenceSide:
     alpha: float
     axes: np.ndarray
-    weights: np.ndarray
+    support: np.ndarray
     histograms: np.ndarray
     spectra: np.ndarray
 
@@ -293,22 +294,15 @@ class HistogramMatcher(Matcher):
         spectrum = ref.angle_spectrum * np.conj(cur.angle_spectrum) * self._angle_kernel
         curve = np.fft.irfft(spectrum, n)
         reach = min(int(half_width / bin_width), n // 2)
-        start = round(centre / bin_width) - reach
-        values = np.take(curve, np.arange(start, start + 2 * reach + 1), mode="wrap")
-        best = int(
-            np.argmax(_prior_weighted(values, (np.arange(values.size) - reach) * bin_width, sigma))
+        lobe = round(math.radians(4.0 * cfg.angle_smoothing_deg + 1.0) / bin_width)
+        k, second = kernels.rotation_peak(
+            curve, round(centre / bin_width) - reach, reach, bin_width, sigma, lobe
         )
-        k = (start + best) % n
         peak = float(curve[k])
         if not peak > 1e-9 * max(ref.support, 1.0):
             return None, curve, 0.0
         offset = parabolic_offset(curve[(k - 1) % n], peak, curve[(k + 1) % n])
         psi = wrap_angle((k + offset) * bin_width)
-        lobe = round(math.radians(4.0 * cfg.angle_smoothing_deg + 1.0) / bin_width)
-        outside = [
-            part for part in (values[: max(best - lobe, 0)], values[best + lobe + 1 :]) if part.size
-        ]
-        second = max(float(part.max()) for part in outside) if outside else 0.0
         distinctness = min(1.0, max(0.0, 1.0 - max(second, 0.0) / peak))
         return psi, curve, distinctness
 
@@ -330,25 +324,29 @@ class HistogramMatcher(Matcher):
             alpha = self._main_direction(ref)
             ca, sa = math.cos(alpha), math.sin(alpha)
             axes = np.array([[ca, sa], [-sa, ca]])
-            weights = self._axis_weights(ref.geometry, -alpha)
-            histograms = soft_circular_histogram(
-                axes @ ref.geometry.points.T, self.config.window, self._distance_bins, weights
-            )
+            histograms, support = self._axis_histograms(ref.geometry, axes, -alpha)
             spectra = np.fft.rfft(histograms, axis=1)
-            side = _ReferenceSide(alpha, axes, weights, histograms, spectra)
+            side = _ReferenceSide(alpha, axes, support, histograms, spectra)
             ref.as_reference["side"] = side
         return side
 
-    def _axis_weights(self, geometry: LocalGeometry, turn: float) -> np.ndarray:
-        """Weights, shape (2, m), of the points whose wall (turned by ``turn``) runs across the
-        main direction u (first row) and across v (second row).
+    def _axis_histograms(self, geometry: LocalGeometry, onto: np.ndarray, turn: float):
+        """Distance histograms, shape (2, bins), of the points projected on the rows of ``onto``
+        (the main direction u, and v across it), and their summed weights, shape (2,).
 
-        A wall across u runs along v: ``|sin(direction + turn)|`` is large; across v, ``|cos|``.
-        Both come from the normals ``(-sin, cos)`` of the directions with one product.
+        Each axis takes only the points whose wall runs across it: a wall across u runs along v,
+        so its direction turned by ``turn`` has a large ``|sin|``; across v, a large ``|cos|``.
         """
-        c, s = math.cos(turn), math.sin(turn)
-        trig = np.abs(geometry.normal @ np.array([[-c, s], [s, c]]))
-        return (trig >= self._across).T * geometry.weight
+        return kernels.axis_histograms(
+            geometry.points,
+            geometry.normal,
+            geometry.weight,
+            onto,
+            turn,
+            self._across,
+            self.config.window,
+            self._distance_bins,
+        )
 
     def _translation(self, side: _ReferenceSide, cur, psi, prior_xy, half_width, sigma):
         """Translation along the main direction (u) and across it (v), both axes at once."""
@@ -356,17 +354,15 @@ class HistogramMatcher(Matcher):
         c, s = math.cos(psi), math.sin(psi)
         # The current points turned by psi, then onto the reference's main axes.
         onto_axes = side.axes @ np.array([[c, -s], [s, c]])
-        w_cur = self._axis_weights(cur.geometry, psi - side.alpha)
+        h_cur, cur_support = self._axis_histograms(cur.geometry, onto_axes, psi - side.alpha)
         n = self._distance_bins
-        h_cur = soft_circular_histogram(onto_axes @ cur.geometry.points.T, cfg.window, n, w_cur)
         spectrum = side.spectra * np.conj(np.fft.rfft(h_cur, axis=1))
         curves = np.fft.irfft(spectrum * self._distance_kernel, n, axis=1)
-        support = np.minimum(side.weights.sum(axis=1), w_cur.sum(axis=1))
+        support = np.minimum(side.support, cur_support)
         expected = side.axes @ prior_xy
-        offset_from_prior = self._shifts[None, :] - expected[:, None]
-        deviation = offset_from_prior - cfg.window * np.floor(offset_from_prior / cfg.window + 0.5)
-        weighted = _prior_weighted(curves, deviation, sigma)
-        best = np.argmax(np.where(np.abs(deviation) <= half_width, weighted, -np.inf), axis=1)
+        best, deviation = kernels.translation_peaks(
+            curves, self._shifts, expected, cfg.window, half_width, sigma
+        )
         aligned = np.zeros(2)
         info: dict = {"degenerate_aligned": [False, False]}
         for i, label in enumerate("uv"):
@@ -379,7 +375,7 @@ class HistogramMatcher(Matcher):
                 continue
             k, curve = int(best[i]), curves[i]
             offset = parabolic_offset(curve[(k - 1) % n], curve[k], curve[(k + 1) % n])
-            aligned[i] = expected[i] + deviation[i, k] + offset * cfg.distance_bin
+            aligned[i] = expected[i] + deviation[i] + offset * cfg.distance_bin
         info["aligned_translation"] = aligned
         translation = side.axes.T @ aligned
         return translation, info
@@ -390,88 +386,39 @@ class HistogramMatcher(Matcher):
         usable_cur = np.flatnonzero(geo_c.weight > 0)
         stride = max(1, -(-usable_cur.size // cfg.refine_max_points))
         usable_cur = usable_cur[::stride]
-        sx, sy = (np.ascontiguousarray(v) for v in geo_c.points[usable_cur].T)
-        snx, sny = (np.ascontiguousarray(v) for v in geo_c.normal[usable_cur].T)
-        rx, ry = (np.ascontiguousarray(v) for v in geo_r.points.T)
-        rnx, rny = (np.ascontiguousarray(v) for v in geo_r.normal.T)
-        rw = geo_r.weight
-        n_src = sx.size
-        bearings = geo_r.bearings
-        neighbours = ref.as_reference.get("neighbours")
-        if neighbours is None:
-            neighbours = _bearing_neighbours(bearings, geo_r.closed)
-            ref.as_reference["neighbours"] = neighbours
-        pose = seed.copy()
-        gate = cfg.refine_gate
-        cos_normal = math.cos(math.radians(cfg.max_normal_angle_deg))
-        min_inliers = max(10, cfg.min_inlier_share * n_src)
-        jacobian = np.empty((3, n_src))
-        history = []
-        out = {"failure": "", "diagnostics": {}}
-
-        def failed(reason: str) -> dict:
-            return {"failure": reason, "diagnostics": {"refine_history": np.array(history)}}
-
-        converged = False
-        associated_at = None
-        for _ in range(cfg.refine_iterations):
-            c, s = math.cos(pose[2]), math.sin(pose[2])
-            qx = c * sx - s * sy
-            qy = s * sx + c * sy
-            mx = qx + pose[0]
-            my = qy + pose[1]
-            moved = (
-                associated_at is None
-                or math.hypot(pose[0] - associated_at[0], pose[1] - associated_at[1]) > 0.005
-                or abs(pose[2] - associated_at[2]) > 1e-3
+        n_src = usable_cur.size
+        status, pose, history, hessian, n_ok, gate, last_step, sigma2, total, robust, normals = (
+            kernels.point_to_line_refinement(
+                geo_c.points[usable_cur],
+                geo_c.normal[usable_cur],
+                geo_r.points,
+                geo_r.normal,
+                geo_r.weight,
+                geo_r.bearings,
+                geo_r.closed,
+                np.asarray(seed, dtype=np.float64),
+                cfg.refine_iterations,
+                cfg.refine_gate,
+                cfg.min_gate,
+                math.cos(math.radians(cfg.max_normal_angle_deg)),
+                max(10.0, cfg.min_inlier_share * n_src),
             )
-            if moved:
-                # Correspondences: the reference point nearest in bearing (one of the two beams
-                # around the moved point's bearing). Kept while the pose moves by less than
-                # 5 mm and 0.06 deg from where they were found.
-                associated_at = pose.copy()
-                match = _nearest_in_bearing(np.arctan2(my, mx), bearings, neighbours)
-                tx, ty = rx[match], ry[match]
-                jacobian[0], jacobian[1] = rnx[match], rny[match]
-                nx, ny = jacobian[0], jacobian[1]
-                wm = rw[match]
-                normal_agreement = np.abs(nx * (c * snx - s * sny) + ny * (s * snx + c * sny))
-                candidate = (wm > 0) & (normal_agreement >= cos_normal)
-            dx, dy = mx - tx, my - ty
-            residual = nx * dx + ny * dy
-            ok = candidate & (dx * dx + dy * dy < gate * gate)
-            n_ok = int(np.count_nonzero(ok))
-            if n_ok < min_inliers:
-                return failed(
-                    f"point-to-line refinement found {n_ok} correspondences of {n_src} "
-                    f"line points (gate {gate:.3f} m)"
-                )
-            inlier = ok.astype(float)
-            abs_res = np.abs(residual)
-            scale = max(1.2533 * float(abs_res @ inlier) / n_ok, 1e-4)
-            scaled = residual / (3.0 * scale)
-            robust = inlier * wm / (1.0 + scaled * scaled)
-            np.subtract(ny * qx, nx * qy, out=jacobian[2])
-            weighted = jacobian * robust
-            hessian = weighted @ jacobian.T
-            gradient = weighted @ residual
-            total = float(robust.sum())
-            delta = -_solve_3x3(hessian + 1e-6 * total * _TRANSLATION_DAMPING, gradient)
-            pose = pose + delta
-            pose[2] = wrap_angle(float(pose[2]))
-            history.append(pose.copy())
-            gate = max(cfg.min_gate, min(gate, 6.0 * scale + 0.01))
-            if math.hypot(delta[0], delta[1]) < 3e-4 and abs(delta[2]) < 3e-5:
-                converged = True
-                break
-        if not converged:
+        )
+        failure = {
+            kernels.REFINE_TOO_FEW: (
+                f"point-to-line refinement found {n_ok} correspondences of {n_src} "
+                f"line points (gate {gate:.3f} m)"
+            ),
             # Still moving after every iteration: sliding along a weakly constrained direction
             # (a hallway whose few cross features the correspondences lose), not converging.
-            return failed(
+            kernels.REFINE_NOT_CONVERGED: (
                 f"point-to-line refinement did not converge in {cfg.refine_iterations} "
-                f"iterations (last step {1e3 * math.hypot(delta[0], delta[1]):.1f} mm)"
-            )
-        sigma2 = float(robust @ (residual * residual) / max(total, 1e-12))
+                f"iterations (last step {1e3 * last_step:.1f} mm)"
+            ),
+            kernels.REFINE_SINGULAR: "point-to-line refinement met singular normal equations",
+        }.get(status)
+        if failure:
+            return {"failure": failure, "diagnostics": {"refine_history": history}}
         schur = hessian[:2, :2] - np.outer(hessian[:2, 2], hessian[2, :2]) / max(
             hessian[2, 2], 1e-12
         )
@@ -482,7 +429,7 @@ class HistogramMatcher(Matcher):
         weak = eigenvalues < cfg.min_constraint_share * total
         support = np.full(2, np.inf)
         if np.any(weak):
-            facing = np.abs(np.outer(eigenvectors[0], nx) + np.outer(eigenvectors[1], ny)) >= 0.5
+            facing = np.abs(eigenvectors.T @ normals.T) >= 0.5
             support = facing.astype(float) @ robust
             weak &= support < cfg.min_direction_support
         degenerate = [False, False]
@@ -497,47 +444,20 @@ class HistogramMatcher(Matcher):
             if flag:
                 covariance[axis, :] = np.inf
                 covariance[:, axis] = np.inf
-        out.update(
+        return dict(
+            failure="",
             pose=pose,
             covariance=covariance,
             degenerate=degenerate,
             inlier_share=n_ok / max(n_src, 1),
             diagnostics={
-                "refine_history": np.array(history),
+                "refine_history": history,
                 "refine_inliers": n_ok,
                 "refine_sigma": math.sqrt(sigma2),
                 "information_eigenvalues": eigenvalues / max(total, 1e-12),
                 "direction_support": support,
             },
         )
-        return out
-
-
-_TRANSLATION_DAMPING = np.diag([1.0, 1.0, 0.0])
-
-
-def _solve_3x3(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """Solve a symmetric 3 x 3 system with a positive diagonal (Gauss-Newton's normal equations)
-    by Cramer's rule on its unit-diagonal scaling; several times cheaper than a LAPACK call at
-    this size. Falls back to :func:`numpy.linalg.solve` when the diagonal is not positive."""
-    (a, b, c), (_, e, f), (_, _, i) = matrix.tolist()
-    if not (a > 0 and e > 0 and i > 0):
-        return np.linalg.solve(matrix, rhs)
-    da, de, di = 1.0 / math.sqrt(a), 1.0 / math.sqrt(e), 1.0 / math.sqrt(i)
-    b, c, f = b * da * de, c * da * di, f * de * di
-    g0, g1, g2 = float(rhs[0]) * da, float(rhs[1]) * de, float(rhs[2]) * di
-    m00, m01, m02 = 1.0 - f * f, c * f - b, b * f - c  # cofactors of the scaled matrix
-    m11, m12, m22 = 1.0 - c * c, b * c - f, 1.0 - b * b
-    det = m00 + b * m01 + c * m02
-    if not abs(det) > 1e-15:
-        return np.linalg.solve(matrix, rhs)
-    return np.array(
-        [
-            da * (m00 * g0 + m01 * g1 + m02 * g2) / det,
-            de * (m01 * g0 + m11 * g1 + m12 * g2) / det,
-            di * (m02 * g0 + m12 * g1 + m22 * g2) / det,
-        ]
-    )
 
 
 def _eigh_2x2(matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -548,41 +468,6 @@ def _eigh_2x2(matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     theta = 0.5 * math.atan2(2.0 * b, a - c)  # direction of the larger eigenvalue
     ct, st = math.cos(theta), math.sin(theta)
     return np.array([mean - radius, mean + radius]), np.array([[-st, ct], [ct, st]])
-
-
-def _bearing_neighbours(bearings: np.ndarray, closed: bool):
-    """For each slot ``j`` of ``searchsorted(bearings, b)``: the bearings just above and below
-    and their beam indices, shape (m + 1,) each (a closed scan wraps round; an open one ends)."""
-    m = bearings.size
-    above, below = np.empty(m + 1), np.empty(m + 1)
-    above[:m], below[1:] = bearings, bearings
-    above_index, below_index = np.empty(m + 1, np.intp), np.empty(m + 1, np.intp)
-    above_index[:m] = below_index[1:] = np.arange(m)
-    if closed:
-        above[m], above_index[m] = bearings[0] + TWO_PI, 0
-        below[0], below_index[0] = bearings[-1] - TWO_PI, m - 1
-    else:
-        above[m], above_index[m] = np.inf, m - 1
-        below[0], below_index[0] = -np.inf, 0
-    return (above, above_index), (below, below_index), closed
-
-
-def _nearest_in_bearing(bearing: np.ndarray, bearings: np.ndarray, neighbours) -> np.ndarray:
-    """Index of the beam of ``bearings`` nearest to each ``bearing`` (radians, from arctan2)."""
-    (above, above_index), (below, below_index), closed = neighbours
-    if closed:  # into [bearings[0], bearings[0] + 2 pi)
-        bearing = np.where(bearing < bearings[0], bearing + TWO_PI, bearing)
-        bearing = np.where(bearing >= bearings[0] + TWO_PI, bearing - TWO_PI, bearing)
-    slot = np.searchsorted(bearings, bearing)
-    upper = np.take(above, slot) - bearing < bearing - np.take(below, slot)
-    return np.where(upper, np.take(above_index, slot), np.take(below_index, slot))
-
-
-def _prior_weighted(curve: np.ndarray, deviation: np.ndarray, sigma: float) -> np.ndarray:
-    """A correlation curve weighed by the prior's Gaussian, to choose its peak (not to place it)."""
-    if not math.isfinite(sigma):
-        return curve
-    return np.maximum(curve, 0.0) * np.exp(-0.5 * (deviation / sigma) ** 2)
 
 
 def _flags_from_aligned(degenerate_aligned, alpha: float) -> tuple[bool, bool]:

@@ -1,0 +1,523 @@
+"""Compiled inner loops of the histogram matcher (numba, compiled on first use and cached).
+
+Each function here is one step of the method that numpy could only express as many whole-array
+passes (tens of calls of a few microseconds each on 720 points): the local line fits, the soft
+histograms and the point-to-line Gauss–Newton loop. Compiled, each is one pass over the points.
+The callers in :mod:`.features`, :mod:`.correlation` and :mod:`.histogram` check their inputs and
+give the results their meaning; these functions take contiguous float64 arrays and trust them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = [
+    "REFINE_CONVERGED",
+    "REFINE_NOT_CONVERGED",
+    "REFINE_SINGULAR",
+    "REFINE_TOO_FEW",
+    "axis_histograms",
+    "line_fits",
+    "point_to_line_refinement",
+    "rotation_peak",
+    "soft_histograms",
+    "stretches",
+    "translation_peaks",
+]
+
+TWO_PI = 2.0 * math.pi
+
+REFINE_CONVERGED = 0
+REFINE_TOO_FEW = 1
+REFINE_NOT_CONVERGED = 2
+REFINE_SINGULAR = 3
+
+
+@njit(cache=True, nogil=True)
+def stretches(points, ranges, bearings, gap_factor, min_gap):  # pragma: no cover - compiled
+    """Stretch index per point and the distance from each point to the next (see
+    :func:`.features.split_runs`).
+
+    Parameters
+    ----------
+    points : numpy.ndarray, shape (m, 2)
+        Points in scan order, metres.
+    ranges, bearings : numpy.ndarray, shape (m,)
+        Their ranges (metres) and beam angles (radians).
+
+    Returns
+    -------
+    run : numpy.ndarray of int64, shape (m,)
+    steps : numpy.ndarray, shape (max(m - 1, 0),), metres
+    """
+    m = points.shape[0]
+    run = np.zeros(m, dtype=np.int64)
+    steps = np.empty(max(m - 1, 0))
+    for i in range(m - 1):
+        dx, dy = points[i + 1, 0] - points[i, 0], points[i + 1, 1] - points[i, 1]
+        step = math.sqrt(dx * dx + dy * dy)
+        steps[i] = step
+        near = min(ranges[i], ranges[i + 1])
+        limit = max(min_gap, gap_factor * near * abs(bearings[i + 1] - bearings[i]))
+        run[i + 1] = run[i] + (1 if step > limit else 0)
+    return run, steps
+
+
+@njit(cache=True, nogil=True)
+def line_fits(
+    points,
+    ranges,
+    bearings,
+    half_window,
+    max_extent,
+    gap_factor,
+    min_gap,
+    min_neighbours,
+    min_linearity,
+):  # pragma: no cover - compiled
+    """Total-least-squares line through each point's neighbours (see
+    :func:`.features.local_geometry`).
+
+    Returns
+    -------
+    direction : numpy.ndarray, shape (m,), radians in [0, 2 pi)
+    normal : numpy.ndarray, shape (m, 2)
+    weight : numpy.ndarray, shape (m,)
+    run : numpy.ndarray of int64, shape (m,)
+    """
+    m = points.shape[0]
+    x, y = points[:, 0], points[:, 1]
+    run, steps = stretches(points, ranges, bearings, gap_factor, min_gap)
+    # Arc length along the scan, with a jump between stretches larger than any fit's reach, so
+    # that a neighbourhood never crosses into the next stretch.
+    arc = np.empty(m)
+    if m > 0:
+        arc[0] = 0.0
+    for i in range(m - 1):
+        arc[i + 1] = arc[i] + steps[i]
+    for i in range(m):
+        arc[i] += run[i] * (2.0 * max_extent + 1.0)
+    direction = np.zeros(m)
+    normal = np.zeros((m, 2))
+    weight = np.zeros(m)
+    for i in range(m):
+        lo = max(i - half_window, 0)
+        while arc[lo] < arc[i] - max_extent:
+            lo += 1
+        hi = i + 1
+        end = min(i + half_window + 1, m)
+        while hi < end and arc[hi] <= arc[i] + max_extent:
+            hi += 1
+        count = hi - lo
+        sx = sy = sxx = syy = sxy = 0.0
+        for j in range(lo, hi):
+            u, v = x[j] - x[i], y[j] - y[i]
+            sx += u
+            sy += v
+            sxx += u * u
+            syy += v * v
+            sxy += u * v
+        cxx = sxx - sx * sx / count
+        cyy = syy - sy * sy / count
+        cxy = sxy - sx * sy / count
+        half_trace = 0.5 * (cxx + cyy)
+        half_difference = 0.5 * (cxx - cyy)
+        spread = math.sqrt(half_difference * half_difference + cxy * cxy)
+        linearity = spread / half_trace if half_trace > 0 else 0.0
+        # The major axis at orientation 0.5 * atan2(2 cxy, cxx - cyy), in [-pi/2, pi/2]; its
+        # cosine and sine from those of the double angle (stable half-angle formulas).
+        orientation = 0.5 * math.atan2(2.0 * cxy, cxx - cyy)
+        if spread > 0:
+            cos_double, sin_double = half_difference / spread, cxy / spread
+        else:
+            cos_double, sin_double = 1.0, 0.0
+        if cos_double >= 0.0:
+            cos_o = math.sqrt(0.5 * (1.0 + cos_double))
+            sin_o = 0.5 * sin_double / cos_o
+        else:
+            sin_o = math.copysign(math.sqrt(0.5 * (1.0 - cos_double)), sin_double)
+            cos_o = 0.5 * sin_double / sin_o
+        # Orient the line along the scan order (from the first neighbour to the last).
+        last = hi - 1
+        forward = cos_o * (x[last] - x[lo]) + sin_o * (y[last] - y[lo])
+        sign = 1.0
+        angle = orientation
+        if forward < 0:
+            sign = -1.0
+            angle += math.pi
+        if angle < 0.0:
+            angle += TWO_PI
+        direction[i] = angle
+        normal[i, 0] = -sign * sin_o
+        normal[i, 1] = sign * cos_o
+        if count >= min_neighbours and linearity >= min_linearity:
+            weight[i] = min(linearity, 1.0)
+    return direction, normal, weight, run
+
+
+@njit(cache=True, nogil=True)
+def soft_histograms(values, period, bins, weights):  # pragma: no cover - compiled
+    """Soft (linearly interpolated) histograms modulo ``period``, one per row.
+
+    Parameters
+    ----------
+    values, weights : numpy.ndarray, shape (rows, m)
+
+    Returns
+    -------
+    hist : numpy.ndarray, shape (rows, bins)
+    non_finite : int
+        Values or weights that are NaN or infinite (they are left out).
+    """
+    rows, m = values.shape
+    hist = np.zeros((rows, bins))
+    scale = bins / period
+    non_finite = 0
+    for r in range(rows):
+        for i in range(m):
+            value, w = values[r, i], weights[r, i]
+            if not (math.isfinite(value) and math.isfinite(w)):
+                non_finite += 1
+                continue
+            _add_soft(hist, r, value * scale, w, bins)
+    return hist, non_finite
+
+
+@njit(cache=True, nogil=True)
+def _add_soft(hist, row, position, w, bins):  # pragma: no cover - compiled
+    """Split weight ``w`` at ``position`` (in bins, any real) between its two nearest bins."""
+    lower = math.floor(position)
+    frac = position - lower
+    lower -= bins * math.floor(lower / bins)
+    k = int(lower)
+    upper_weight = w * frac
+    hist[row, k] += w - upper_weight
+    hist[row, k + 1 if k + 1 < bins else 0] += upper_weight
+
+
+@njit(cache=True, nogil=True)
+def axis_histograms(
+    points, normals, weights, onto, turn, across, period, bins
+):  # pragma: no cover - compiled
+    """Soft distance histograms of the points along two axes, each from the points whose wall
+    runs across that axis (see ``HistogramMatcher._axis_weights``).
+
+    Parameters
+    ----------
+    points, normals : numpy.ndarray, shape (m, 2)
+    weights : numpy.ndarray, shape (m,)
+    onto : numpy.ndarray, shape (2, 2)
+        Rows: the two axes, in the points' frame (a rotation folded in).
+    turn : float
+        Angle by which the normals are turned before they are compared with the axes, radians.
+    across : float
+        Least ``|cos|`` between a turned normal and an axis for the point to count for it.
+    period : float
+    bins : int
+
+    Returns
+    -------
+    hist : numpy.ndarray, shape (2, bins)
+    support : numpy.ndarray, shape (2,)
+        Summed weight of the points counted per axis.
+    """
+    hist = np.zeros((2, bins))
+    support = np.zeros(2)
+    scale = bins / period
+    c, s = math.cos(turn), math.sin(turn)
+    for i in range(points.shape[0]):
+        w = weights[i]
+        if w == 0.0:
+            continue
+        nx, ny = normals[i, 0], normals[i, 1]
+        px, py = points[i, 0], points[i, 1]
+        if abs(s * ny - c * nx) >= across:
+            _add_soft(hist, 0, (onto[0, 0] * px + onto[0, 1] * py) * scale, w, bins)
+            support[0] += w
+        if abs(s * nx + c * ny) >= across:
+            _add_soft(hist, 1, (onto[1, 0] * px + onto[1, 1] * py) * scale, w, bins)
+            support[1] += w
+    return hist, support
+
+
+@njit(cache=True, nogil=True)
+def _prior_score(value, deviation, sigma):  # pragma: no cover - compiled
+    """A correlation value weighed by the prior's Gaussian (to choose a peak, not to place it)."""
+    if not math.isfinite(sigma):
+        return value
+    ratio = deviation / sigma
+    return max(value, 0.0) * math.exp(-0.5 * ratio * ratio)
+
+
+@njit(cache=True, nogil=True)
+def rotation_peak(curve, start, reach, bin_width, sigma, lobe):  # pragma: no cover - compiled
+    """The best bin of a circular correlation within ``[start, start + 2 reach]`` (bins, taken
+    modulo its length), weighed by the prior, and the highest value outside its lobe.
+
+    Returns
+    -------
+    k : int
+        Bin of the peak, in ``[0, n)``.
+    second : float
+        Largest value in the window more than ``lobe`` bins from the peak (0 when none).
+    """
+    n = curve.size
+    size = 2 * reach + 1
+    best, best_score = 0, -math.inf
+    for i in range(size):
+        score = _prior_score(curve[(start + i) % n], (i - reach) * bin_width, sigma)
+        if score > best_score:
+            best, best_score = i, score
+    second = -math.inf
+    for i in range(size):
+        if i < best - lobe or i > best + lobe:
+            second = max(second, curve[(start + i) % n])
+    return (start + best) % n, (second if math.isfinite(second) else 0.0)
+
+
+@njit(cache=True, nogil=True)
+def translation_peaks(
+    curves, shifts, expected, window, half_width, sigma
+):  # pragma: no cover - compiled
+    """Per row, the best shift of a distance correlation within ``half_width`` of the expected
+    one (modulo the window), weighed by the prior.
+
+    Returns
+    -------
+    best : numpy.ndarray of int64, shape (rows,)
+    deviation : numpy.ndarray, shape (rows,)
+        The best shift's distance from the expected one, metres, in ``[-window/2, window/2)``.
+    """
+    rows, n = curves.shape
+    best = np.zeros(rows, dtype=np.int64)
+    deviation = np.zeros(rows)
+    for r in range(rows):
+        best_score = -math.inf
+        for k in range(n):
+            offset = shifts[k] - expected[r]
+            dev = offset - window * math.floor(offset / window + 0.5)
+            if k == 0:
+                deviation[r] = dev
+            if abs(dev) <= half_width:
+                score = _prior_score(curves[r, k], dev, sigma)
+                if score > best_score:
+                    best[r], best_score, deviation[r] = k, score, dev
+    return best, deviation
+
+
+@njit(cache=True, nogil=True)
+def _nearest_in_bearing(px, py, bearings, closed):  # pragma: no cover - compiled
+    """Index of the beam of ``bearings`` (increasing) nearest in bearing to the point."""
+    m = bearings.size
+    b = math.atan2(py, px)
+    if closed:  # into [bearings[0], bearings[0] + 2 pi)
+        if b < bearings[0]:
+            b += TWO_PI
+        if b >= bearings[0] + TWO_PI:
+            b -= TWO_PI
+    slot = np.searchsorted(bearings, b)
+    if slot < m:
+        above, above_index = bearings[slot], slot
+    elif closed:
+        above, above_index = bearings[0] + TWO_PI, 0
+    else:
+        above, above_index = math.inf, m - 1
+    if slot > 0:
+        below, below_index = bearings[slot - 1], slot - 1
+    elif closed:
+        below, below_index = bearings[m - 1] - TWO_PI, m - 1
+    else:
+        below, below_index = -math.inf, 0
+    return above_index if above - b < b - below else below_index
+
+
+@njit(cache=True, nogil=True)
+def _solve_damped(h, g, damping):  # pragma: no cover - compiled
+    """``-(h + damping * diag(1, 1, 0))^-1 g`` for a symmetric 3 x 3 ``h`` by Cramer's rule on
+    its unit-diagonal scaling; all NaN when the diagonal is not positive or the scaled matrix is
+    singular."""
+    a, e, i = h[0, 0] + damping, h[1, 1] + damping, h[2, 2]
+    delta = np.full(3, np.nan)
+    if not (a > 0 and e > 0 and i > 0):
+        return delta
+    da, de, di = 1.0 / math.sqrt(a), 1.0 / math.sqrt(e), 1.0 / math.sqrt(i)
+    b, c, f = h[0, 1] * da * de, h[0, 2] * da * di, h[1, 2] * de * di
+    g0, g1, g2 = g[0] * da, g[1] * de, g[2] * di
+    m00, m01, m02 = 1.0 - f * f, c * f - b, b * f - c  # cofactors of the scaled matrix
+    m11, m12, m22 = 1.0 - c * c, b * c - f, 1.0 - b * b
+    det = m00 + b * m01 + c * m02
+    if not abs(det) > 1e-15:
+        return delta
+    delta[0] = -da * (m00 * g0 + m01 * g1 + m02 * g2) / det
+    delta[1] = -de * (m01 * g0 + m11 * g1 + m12 * g2) / det
+    delta[2] = -di * (m02 * g0 + m12 * g1 + m22 * g2) / det
+    return delta
+
+
+@njit(cache=True, nogil=True)
+def point_to_line_refinement(
+    source,
+    source_normal,
+    target,
+    target_normal,
+    target_weight,
+    bearings,
+    closed,
+    seed,
+    iterations,
+    gate,
+    min_gate,
+    cos_normal,
+    min_inliers,
+):  # pragma: no cover - compiled
+    """Gauss–Newton on the distances of the moved ``source`` points to ``target``'s local lines.
+
+    Correspondences are by bearing (the target beam nearest in bearing to the moved point), kept
+    while the pose stays within 5 mm and 1 mrad of where they were found; a correspondence counts
+    when its lines agree within ``acos(cos_normal)`` and it lies within the gate, which shrinks
+    with the residuals to ``min_gate``. Residuals are weighed by the target's linearity and a
+    Cauchy function of 3 robust scales.
+
+    Parameters
+    ----------
+    source, source_normal : numpy.ndarray, shape (n, 2)
+        Current points and their unit normals, sensor frame.
+    target, target_normal : numpy.ndarray, shape (m, 2)
+    target_weight : numpy.ndarray, shape (m,)
+    bearings : numpy.ndarray, shape (m,)
+        Beam angles of the target points, increasing.
+    closed : bool
+        The target scan covers the full circle (bearings wrap round).
+    seed : numpy.ndarray, shape (3,)
+        Starting pose (x, y, psi).
+
+    Returns
+    -------
+    status : int
+        ``REFINE_CONVERGED``, ``REFINE_TOO_FEW`` (fewer than ``min_inliers`` correspondences),
+        ``REFINE_NOT_CONVERGED`` or ``REFINE_SINGULAR``.
+    pose : numpy.ndarray, shape (3,)
+    history : numpy.ndarray, shape (k, 3)
+        The pose after each iteration.
+    hessian : numpy.ndarray, shape (3, 3)
+        Weighted normal matrix of the last iteration.
+    n_ok : int
+        Correspondences of the last iteration.
+    gate : float
+        The gate of the last iteration, metres.
+    last_step : float
+        Translation of the last iteration, metres.
+    sigma2 : float
+        Weighted mean squared residual, square metres.
+    total : float
+        Summed robust weight.
+    robust : numpy.ndarray, shape (n,)
+        Robust weight per source point (0 for no correspondence).
+    matched_normal : numpy.ndarray, shape (n, 2)
+        Normal of each source point's target line.
+    """
+    n = source.shape[0]
+    pose = seed.copy()
+    history = np.empty((iterations, 3))
+    hessian = np.zeros((3, 3))
+    gradient = np.zeros(3)
+    match = np.zeros(n, dtype=np.int64)
+    candidate = np.zeros(n, dtype=np.bool_)
+    matched_normal = np.zeros((n, 2))
+    qx, qy, residual, robust = np.empty(n), np.empty(n), np.empty(n), np.zeros(n)
+    at_x, at_y, at_psi = math.nan, math.nan, math.nan
+    n_ok, last_step, total, sigma2 = 0, math.nan, 0.0, 0.0
+    status = REFINE_NOT_CONVERGED
+    done = 0
+    for _ in range(iterations):
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        moved = not (
+            math.hypot(pose[0] - at_x, pose[1] - at_y) <= 0.005 and abs(pose[2] - at_psi) <= 1e-3
+        )
+        if moved:
+            at_x, at_y, at_psi = pose[0], pose[1], pose[2]
+        n_ok = 0
+        abs_sum = 0.0
+        for k in range(n):
+            qx[k] = c * source[k, 0] - s * source[k, 1]
+            qy[k] = s * source[k, 0] + c * source[k, 1]
+            mx, my = qx[k] + pose[0], qy[k] + pose[1]
+            if moved:
+                j = _nearest_in_bearing(mx, my, bearings, closed)
+                match[k] = j
+                nx, ny = target_normal[j, 0], target_normal[j, 1]
+                matched_normal[k, 0], matched_normal[k, 1] = nx, ny
+                snx = c * source_normal[k, 0] - s * source_normal[k, 1]
+                sny = s * source_normal[k, 0] + c * source_normal[k, 1]
+                candidate[k] = target_weight[j] > 0 and abs(nx * snx + ny * sny) >= cos_normal
+            j = match[k]
+            dx, dy = mx - target[j, 0], my - target[j, 1]
+            residual[k] = matched_normal[k, 0] * dx + matched_normal[k, 1] * dy
+            if candidate[k] and dx * dx + dy * dy < gate * gate:
+                robust[k] = 1.0
+                n_ok += 1
+                abs_sum += abs(residual[k])
+            else:
+                robust[k] = 0.0
+        if n_ok < min_inliers:
+            status = REFINE_TOO_FEW
+            break
+        scale = max(1.2533 * abs_sum / n_ok, 1e-4)
+        hessian[:, :] = 0.0
+        gradient[:] = 0.0
+        total = 0.0
+        for k in range(n):
+            if robust[k] == 0.0:
+                continue
+            scaled = residual[k] / (3.0 * scale)
+            w = target_weight[match[k]] / (1.0 + scaled * scaled)
+            robust[k] = w
+            nx, ny = matched_normal[k, 0], matched_normal[k, 1]
+            jz = ny * qx[k] - nx * qy[k]
+            hessian[0, 0] += w * nx * nx
+            hessian[0, 1] += w * nx * ny
+            hessian[0, 2] += w * nx * jz
+            hessian[1, 1] += w * ny * ny
+            hessian[1, 2] += w * ny * jz
+            hessian[2, 2] += w * jz * jz
+            gradient[0] += w * nx * residual[k]
+            gradient[1] += w * ny * residual[k]
+            gradient[2] += w * jz * residual[k]
+            total += w
+        hessian[1, 0], hessian[2, 0], hessian[2, 1] = hessian[0, 1], hessian[0, 2], hessian[1, 2]
+        delta = _solve_damped(hessian, gradient, 1e-6 * total)
+        if not math.isfinite(delta[0] + delta[1] + delta[2]):
+            status = REFINE_SINGULAR
+            break
+        pose[0] += delta[0]
+        pose[1] += delta[1]
+        psi = (pose[2] + delta[2] + math.pi) % TWO_PI - math.pi  # as frames.wrap_angle
+        pose[2] = -math.pi if psi >= math.pi else psi
+        history[done] = pose
+        done += 1
+        gate = max(min_gate, min(gate, 6.0 * scale + 0.01))
+        last_step = math.hypot(delta[0], delta[1])
+        if last_step < 3e-4 and abs(delta[2]) < 3e-5:
+            status = REFINE_CONVERGED
+            break
+    if status == REFINE_CONVERGED:
+        weighted_square = 0.0
+        for k in range(n):
+            weighted_square += robust[k] * residual[k] * residual[k]
+        sigma2 = weighted_square / max(total, 1e-12)
+    return (
+        status,
+        pose,
+        history[:done].copy(),
+        hessian,
+        n_ok,
+        gate,
+        last_step,
+        sigma2,
+        total,
+        robust,
+        matched_normal,
+    )
