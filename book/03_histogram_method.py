@@ -832,13 +832,17 @@ print(
 timing.round(3)
 
 # %% [markdown]
-# The thesis's own algorithm, with its 3600 angle bins and 400 distance bins, takes about a
-# millisecond per pair in NumPy — a hundredth of the 10 Hz budget the MATLAB version missed. Its
-# cost is a handful of FFTs of a few thousand samples; the improved matcher's line fits and
-# Gauss–Newton refinement cost a few milliseconds more, comparable to Open3D's ICP. Timings vary
-# by a factor of about two with the machine and its load; the ratios are steadier. (In an
-# odometry run each scan is prepared once and serves as reference for the next, which saves a
-# little more.)
+# The thesis's own algorithm, with its 3600 angle bins and 400 distance bins, takes well under a
+# millisecond per pair in NumPy — under a hundredth of the 10 Hz budget the MATLAB version missed.
+# Its cost is a handful of FFTs of a few thousand samples. The improved matcher adds line fits
+# through every point's neighbours and a Gauss–Newton refinement over the points; those loops are
+# compiled with numba (`ladar_core.matchers.kernels`: one pass over the points each, where NumPy
+# needed tens of whole-array calls), which puts the improved matcher at about 1.5 times the
+# thesis-exact one's time and a little over half of Open3D's point-to-plane ICP's, at ICP's
+# accuracy or better (the table above; `make bench` gives the same comparison on 500 pairs).
+# Timings vary by a factor of about two with the machine and its load; the ratios are steadier.
+# (In an odometry run each scan is prepared once and serves as reference for the next, which
+# saves a little more.)
 #
 # ## An explorer: the real-time display (section 4.2.2)
 #
@@ -1042,8 +1046,8 @@ comparison = pd.DataFrame(
             "MATLAB 'not quite' 10 Hz (> 100 ms per update)",
             f"{results['timing_ms']['thesis_f15']:.2f} ms per pair (thesis-exact), "
             f"{results['timing_ms']['improved']:.2f} ms (improved)",
-            "NumPy FFTs on one core versus non-optimised MATLAB with a live display; "
-            "we time the matching only",
+            "NumPy FFTs and numba-compiled loops on one core versus non-optimised MATLAB "
+            "with a live display; we time the matching only",
         ],
     ],
     columns=["quantity", "thesis", "ours", "difference"],
@@ -1102,7 +1106,7 @@ results["reproduction"] = [
         f"{results['timing_ms']['thesis_f15']:.2f} ms per pair thesis-exact, "
         f"{results['timing_ms']['improved']:.2f} ms improved",
         "differs",
-        "NumPy on one core against MATLAB with a live display: over 100 times faster",
+        "NumPy and numba on one core against MATLAB with a live display: over 100 times faster",
     ),
 ]
 write_results(RESULTS_DIR, "03_histogram_method", results)
@@ -1112,7 +1116,7 @@ write_results(RESULTS_DIR, "03_histogram_method", results)
 #
 # * The thesis's method is three circular correlations: of 0.1° angle histograms for the rotation,
 #   then, with both scans turned onto their main direction α, of 1 cm histograms of x and of y
-#   modulo 4 m for the translation. Every step is a few FFTs: about a millisecond per pair here.
+#   modulo 4 m for the translation. Every step is a few FFTs: a fraction of a millisecond per pair.
 # * Directions between consecutive points drown in range noise (a max bin of 3–5 of 720 points);
 #   the moving-average filter of 15 points raises the peaks three- to fourfold, to about the
 #   thesis's 15–20, and costs rounded corners and walls dragged toward isolated objects.
@@ -1122,5 +1126,5 @@ write_results(RESULTS_DIR, "03_histogram_method", results)
 #   room and 2 m jumps between walls 2 m apart; bounding the search by what the vehicle can move
 #   between scans, as the improved matcher does, removes both.
 # * The improved matcher (line-fit directions, soft bins, prior windows, per-axis evidence,
-#   point-to-line refinement) reaches about 2 mm and 0.01° per pair, like point-to-plane ICP, at a
-#   few milliseconds.
+#   point-to-line refinement) reaches about 2 mm and 0.01° per pair, like point-to-plane ICP, in
+#   a little over half ICP's time (its loops over the points compiled with numba).

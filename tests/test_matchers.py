@@ -397,3 +397,31 @@ def test_the_closed_form_3x3_solve_and_2x2_eigen_agree_with_lapack():
     odd = np.array([[0.0, 1.0, 0.0], [1.0, 2.0, 0.0], [0.0, 0.0, 3.0]])
     assert np.isnan(_solve_damped(odd, np.ones(3), 0.0)).all()
     assert np.isnan(_solve_damped(np.ones((3, 3)), np.ones(3), 0.0)).all()
+
+
+def test_refinement_reports_normal_equations_without_a_rotation_as_singular():
+    from ladar_core.matchers import kernels
+
+    # Walls seen only head-on: every normal points through the sensor, so no residual changes
+    # with the rotation and the normal matrix has a zero rotation row (exactly: n x q = 0).
+    bearings = np.radians(np.arange(-180.0, 180.0, 30.0))
+    normals = np.c_[np.cos(bearings), np.sin(bearings)]
+    points = 2.0 * normals
+    status, pose, history, *_ = kernels.point_to_line_refinement(
+        points,
+        normals,
+        points,
+        normals,
+        np.ones(len(points)),
+        bearings,
+        True,
+        np.array([0.01, 0.0, 0.0]),
+        10,
+        0.3,
+        0.05,
+        0.9,
+        10.0,
+    )
+    assert status == kernels.REFINE_SINGULAR
+    np.testing.assert_array_equal(pose, [0.01, 0.0, 0.0])  # left where it started
+    assert history.shape == (0, 3)

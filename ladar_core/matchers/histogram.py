@@ -404,20 +404,21 @@ class HistogramMatcher(Matcher):
                 max(10.0, cfg.min_inlier_share * n_src),
             )
         )
-        failure = {
-            kernels.REFINE_TOO_FEW: (
-                f"point-to-line refinement found {n_ok} correspondences of {n_src} "
-                f"line points (gate {gate:.3f} m)"
-            ),
-            # Still moving after every iteration: sliding along a weakly constrained direction
-            # (a hallway whose few cross features the correspondences lose), not converging.
-            kernels.REFINE_NOT_CONVERGED: (
-                f"point-to-line refinement did not converge in {cfg.refine_iterations} "
-                f"iterations (last step {1e3 * last_step:.1f} mm)"
-            ),
-            kernels.REFINE_SINGULAR: "point-to-line refinement met singular normal equations",
-        }.get(status)
-        if failure:
+        if status != kernels.REFINE_CONVERGED:
+            if status == kernels.REFINE_TOO_FEW:
+                failure = (
+                    f"point-to-line refinement found {n_ok} correspondences of {n_src} "
+                    f"line points (gate {gate:.3f} m)"
+                )
+            elif status == kernels.REFINE_NOT_CONVERGED:
+                # Still moving after every iteration: sliding along a weakly constrained
+                # direction (a hallway whose few cross features the correspondences lose).
+                failure = (
+                    f"point-to-line refinement did not converge in {cfg.refine_iterations} "
+                    f"iterations (last step {1e3 * last_step:.1f} mm)"
+                )
+            else:
+                failure = "point-to-line refinement met singular normal equations"
             return {"failure": failure, "diagnostics": {"refine_history": history}}
         schur = hessian[:2, :2] - np.outer(hessian[:2, 2], hessian[2, :2]) / max(
             hessian[2, 2], 1e-12
