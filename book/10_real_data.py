@@ -63,7 +63,7 @@ from ladar_core import datasets
 from ladar_core.frames import compose, relative
 from ladar_core.io import read_carmen
 from ladar_core.matchers import MATCHERS, make_matcher
-from ladar_core.metrics import Relations, read_relations, relation_errors
+from ladar_core.metrics import Relations, read_relations, relation_closures, relation_errors
 from ladar_core.odometry import OdometryConfig, run_odometry
 from ladar_core.plotting import use_book_style
 from ladar_core.results import reproduction_row, write_results
@@ -556,7 +556,108 @@ span_table
 # that matcher was run (the paper's point was to compare SLAM systems, which close loops), and for
 # an odometry without loop closure the comparison with that row is the hard one by construction.
 # The relations up to 10 s are the fair test of the matching itself.
+
+# %% [markdown]
+# ## How exact are the relations themselves?
 #
+# A reference has errors of its own; Kümmerle's relations were derived from a SLAM solution and
+# checked by hand, and the paper gives no figure for their precision. Two checks from the files:
+#
+# * **Triangles.** Where the relations hold a → b, b → c and a → c, true relations compose
+#   exactly: (a → b) ∘ (b → c) = a → c. `ladar_core.metrics.relation_closures` scores each such
+#   chain against the direct relation, as an estimate would be scored. If the three relations'
+#   errors are independent and alike, one relation carries about the mean closure error over √3.
+# * **Direction.** For the relations up to 10 s along which the robot moved (more than 5 cm), the
+#   error of each estimate is split into its component along the reference motion and across it.
+
+
+# %%
+def along_across(times, poses, relations):
+    """Errors (metres) of the relations up to ``SHORT_SPAN`` s with a reference motion over 5 cm,
+    along that motion and across it, shape (K,) each; the stamps must all be in ``times``."""
+    keep = (relations.span <= SHORT_SPAN) & (np.hypot(*relations.motion[:, :2].T) > 0.05)
+    keys, first = np.unique(stamp_keys(times), return_index=True)
+    a = first[np.searchsorted(keys, stamp_keys(relations.t1[keep]))]
+    b = first[np.searchsorted(keys, stamp_keys(relations.t2[keep]))]
+    reference = relations.motion[keep, :2]
+    error = relative(poses[a], poses[b])[:, :2] - reference
+    direction = reference / np.hypot(*reference.T)[:, None]
+    along = np.einsum("ij,ij->i", error, direction)
+    across = direction[:, 0] * error[:, 1] - direction[:, 1] * error[:, 0]
+    return along, across
+
+
+results["relation_closures"], direction_rows = {}, {}
+results["short_by_direction"] = {name: {} for name in LOGS}
+for name in LOGS:
+    closures = relation_closures(relations_all[name])
+    summary = closures.summary()
+    results["relation_closures"][name] = {
+        **summary,
+        "per_relation_m": summary["translation_mean_m"] / math.sqrt(3),
+        "min_span_s": float(closures.span.min()) if len(closures) else math.nan,
+    }
+    n = n_used[name]
+    default_run = runs[name][DEFAULT]["result"]
+    estimates = {
+        "laser (default)": (default_run.times, default_run.poses),
+        "wheel odometry": (logs[name].times[:n], logs[name].robot_poses[:n]),
+    }
+    for label, (times, poses) in estimates.items():
+        along, across = along_across(times, poses, relations[name])
+        record = {
+            "relations": int(along.size),
+            "along_mean_m": float(np.abs(along).mean()),
+            "across_mean_m": float(np.abs(across).mean()),
+            "along_median_m": float(np.median(np.abs(along))),
+            "across_median_m": float(np.median(np.abs(across))),
+        }
+        results["short_by_direction"][name][label] = record
+        direction_rows[(LOGS[name], label)] = [
+            record["relations"],
+            f"{100 * record['along_mean_m']:.1f} ({100 * record['along_median_m']:.1f})",
+            f"{100 * record['across_mean_m']:.1f} ({100 * record['across_median_m']:.1f})",
+        ]
+closure_table = pd.DataFrame(
+    {
+        LOGS[name]: [
+            rec["relations"],
+            f"{rec['min_span_s']:.0f}",
+            f"{100 * rec['translation_mean_m']:.1f} ± {100 * rec['translation_std_m']:.1f}",
+            f"{rec['rotation_mean_deg']:.2f}",
+            f"{100 * rec['per_relation_m']:.1f}",
+        ]
+        for name, rec in results["relation_closures"].items()
+    },
+    index=[
+        "triangles in the file",
+        "shortest span a → c (s)",
+        "closure error (cm), mean ± σ",
+        "closure error (deg), mean",
+        "implied error of one relation (cm)",
+    ],
+)
+closure_table
+
+# %%
+print("relations ≤ 10 s with motion: mean (median) |error| along and across the motion, cm")
+pd.DataFrame(direction_rows, index=["relations", "along", "across"]).T
+
+# %% [markdown]
+# The triangles all join times minutes apart (loop closures; the shortest span is printed), so
+# they speak for the long relations: there the reference disagrees with itself by about 2 cm on
+# Intel and about 6 cm on ACES, an implied 1 cm and 3 cm per relation. The short relations form
+# no triangles, but on ACES the direction split and the span table above point the same way:
+# its short-span error hardly grows with the span (compare 0–1 s with 1–2 s and 2–5 s in the
+# span table), lies mostly along the direction of travel, and the logs' wheel odometry, an
+# estimator independent of the laser, shows the same along-track excess with little across. An
+# estimator's own error grows with the span; a floor common to laser and wheels that does not
+# grow is more likely in the reference (the SLAM behind it is as blind along a corridor as our
+# matchers are) or in when each scan was taken. It also sits above the goal: if ACES's short
+# relations carry the 3 cm its triangles imply, no estimate can score 2 cm on them. We leave
+# the goal as it is and report it missed, with this as the reason we found.
+
+# %% [markdown]
 # ## The maps
 #
 # Every scan of the default matcher's run is put into the world at its estimated pose (the laser
@@ -953,6 +1054,10 @@ write_results(RESULTS_DIR, "10_real_data", results)
 #   10 s it measures how well each step is matched, and the laser matchers are compared with the
 #   log's own wheel odometry there; on all relations it is dominated by the long loop-closing
 #   relations, whose error for any odometry is its accumulated drift.
+# * The reference is not exact either: its triangles of loop-closing relations fail to close by
+#   about 2 cm (Intel) and 6 cm (ACES), and on ACES the short-span error of laser and wheels
+#   alike stays flat with the span and lies along the direction of travel, which puts a floor
+#   near the 2 cm goal that no estimator can go under.
 # * The maps drawn from the estimated poses are sharp locally and doubled where the robot came
 #   back after drift had set in; the trajectories of the matchers and the wheel odometry part
 #   where one of them drifts or fails.

@@ -17,7 +17,7 @@ import os
 
 import numpy as np
 
-from .frames import check_poses, relative, wrap_angle
+from .frames import check_poses, compose, relative, wrap_angle
 from .io.carmen import SkippedLine
 from .io.errors import FileFormatError, numbered_lines, open_text
 
@@ -26,6 +26,7 @@ __all__ = [
     "Relations",
     "RunErrors",
     "read_relations",
+    "relation_closures",
     "relation_errors",
     "run_errors",
 ]
@@ -203,6 +204,60 @@ def relation_errors(times, poses, relations: Relations) -> RelationErrors:
         rotation=np.abs(wrap_angle(error[:, 2])) if a.size else np.zeros(0),
         span=relations.span[found],
         missing=int((~found).sum()),
+    )
+
+
+def relation_closures(relations: Relations) -> RelationErrors:
+    """How well the reference relations agree with each other: every triangle of relations.
+
+    Where the relations hold ``a -> b``, ``b -> c`` and ``a -> c`` (by time stamp), the chain
+    ``(a -> b) o (b -> c)`` is scored as an estimate of ``a -> c``, as :func:`relation_errors`
+    scores an estimate. True relations close exactly; the closure errors measure the reference's
+    own errors. If the three relations' errors are independent and alike, one relation's mean
+    error is about the mean closure error over sqrt(3).
+
+    Parameters
+    ----------
+    relations : Relations
+        Repeated relations (the same two stamps) count once, the first.
+
+    Returns
+    -------
+    RelationErrors
+        One entry per triangle; ``span`` is that of ``a -> c``.
+    """
+    stamps, ids = np.unique(
+        np.round(np.concatenate([relations.t1, relations.t2]), _STAMP_DECIMALS),
+        return_inverse=True,
+    )
+    start, end = np.split(ids, 2)
+    key = start * stamps.size + end
+    _, first = np.unique(key, return_index=True)
+    first = np.sort(first)  # one relation per pair of stamps, in file order
+    start, end, key = start[first], end[first], key[first]
+    # Chains a -> b -> c: each relation followed by every relation that starts where it ends.
+    by_start = np.argsort(start, kind="stable")
+    lo = np.searchsorted(start[by_start], end, side="left")
+    hi = np.searchsorted(start[by_start], end, side="right")
+    counts = hi - lo
+    ab = np.repeat(np.arange(end.size), counts)
+    within = np.arange(ab.size) - np.repeat(np.cumsum(counts) - counts, counts)
+    bc = by_start[lo[ab] + within]
+    # ... closed by a relation a -> c.
+    by_key = np.argsort(key)
+    wanted = start[ab] * stamps.size + end[bc]
+    slot = np.minimum(np.searchsorted(key[by_key], wanted), key.size - 1)
+    closed = (key[by_key][slot] == wanted) & (start[ab] != end[bc])
+    ab, bc, ac = ab[closed], bc[closed], by_key[slot[closed]]
+    motion = relations.motion[first]
+    if ab.size == 0:
+        return RelationErrors(np.zeros(0), np.zeros(0), np.zeros(0), 0)
+    error = relative(motion[ac], compose(motion[ab], motion[bc]))
+    return RelationErrors(
+        translation=np.hypot(error[:, 0], error[:, 1]),
+        rotation=np.abs(wrap_angle(error[:, 2])),
+        span=relations.span[first][ac],
+        missing=0,
     )
 
 

@@ -155,6 +155,22 @@ def test_relation_spans(results):
 
 
 @pytest.mark.notebook
+def test_the_relations_own_consistency_and_the_error_directions(results):
+    # Triangles of the whole files (quick mode reads them whole): counted and scored exactly.
+    closures = results["relation_closures"]
+    assert closures["intel"]["relations"] == 327 and closures["aces"]["relations"] == 28
+    assert closures["intel"]["translation_mean_m"] == pytest.approx(0.0205, abs=0.0005)
+    assert closures["aces"]["translation_mean_m"] == pytest.approx(0.0568, abs=0.0005)
+    assert closures["aces"]["per_relation_m"] == pytest.approx(0.0568 / np.sqrt(3), abs=0.0005)
+    assert min(c["min_span_s"] for c in closures.values()) > 60  # loop closures only
+    # On the ACES prefix both estimators err mostly along the direction of travel.
+    for label in ("laser (default)", "wheel odometry"):
+        rec = results["short_by_direction"]["aces"][label]
+        assert rec["relations"] > 100
+        assert rec["along_mean_m"] > 2 * rec["across_mean_m"]
+
+
+@pytest.mark.notebook
 def test_maps_project_every_valid_return(results, logs):
     for name, log in logs.items():
         rec = results["maps"][name]

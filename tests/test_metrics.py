@@ -12,7 +12,7 @@ import pytest
 
 from ladar_core.frames import compose, relative
 from ladar_core.io import FileFormatError, write_tum
-from ladar_core.metrics import read_relations, relation_errors, run_errors
+from ladar_core.metrics import read_relations, relation_closures, relation_errors, run_errors
 
 
 def _write_relations(path, rows):
@@ -55,6 +55,34 @@ def test_relations_with_unknown_stamps_are_counted_missing(tmp_path):
     relations = read_relations(_write_relations(tmp_path / "r.relations", rows))
     errors = relation_errors([1.0, 2.0], [[0, 0, 0], [1, 0, 0]], relations)
     assert len(errors) == 1 and errors.missing == 1
+
+
+def _relation_row(t1, t2, motion):
+    return [t1, t2, motion[0], motion[1], 0, 0, 0, motion[2]]
+
+
+def test_relation_closures_measure_how_far_the_reference_disagrees_with_itself(tmp_path):
+    times = np.array([10.0, 11.0, 12.0, 13.0])
+    truth = np.array([[0, 0, 0], [1, 0, 0.5], [1, 1, 1.5], [0, 2, 2.0]], dtype=float)
+    true_motion = {(i, j): relative(truth[i], truth[j]) for i in range(4) for j in range(4)}
+    # a -> c of the first triangle is off by (3 cm, 4 cm, 0.01 rad); the others are exact.
+    off = compose(true_motion[0, 2], [0.03, 0.04, 0.01])
+    pairs = [(0, 1), (1, 2), (2, 3), (1, 3), (0, 1)]  # (0, 1) twice: it counts once
+    rows = [_relation_row(times[i], times[j], true_motion[i, j]) for i, j in pairs]
+    rows.append(_relation_row(times[0], times[2], off))
+    rows.append(_relation_row(times[3], times[0], true_motion[3, 0]))  # backwards: no triangle
+    closures = relation_closures(read_relations(_write_relations(tmp_path / "r.relations", rows)))
+    # Triangles: 0 -> 1 -> 2 closed by 0 -> 2, and 1 -> 2 -> 3 closed by 1 -> 3; also
+    # 3 -> 0 -> 1 would need 3 -> 1, and 0 -> 2 -> 3 would need 0 -> 3: absent.
+    assert len(closures) == 2
+    np.testing.assert_allclose(np.sort(closures.translation), [0.0, 0.05], atol=1e-6)
+    np.testing.assert_allclose(np.sort(closures.rotation), [0.0, 0.01], atol=1e-6)
+    np.testing.assert_allclose(closures.span, [2.0, 2.0])
+    exact = [_relation_row(times[i], times[j], true_motion[i, j]) for i, j in pairs[:4]]
+    none = relation_closures(read_relations(_write_relations(tmp_path / "n.relations", exact)))
+    assert len(none) == 1 and none.translation[0] == pytest.approx(0.0, abs=1e-6)
+    lone = relation_closures(read_relations(_write_relations(tmp_path / "l.relations", rows[:1])))
+    assert len(lone) == 0 and lone.summary()["relations"] == 0
 
 
 def test_the_metric_reproduces_the_published_wheel_odometry_numbers(intel_log, aces_log):
