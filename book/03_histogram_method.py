@@ -837,9 +837,9 @@ timing.round(3)
 # Its cost is a handful of FFTs of a few thousand samples. The improved matcher adds line fits
 # through every point's neighbours and a Gauss–Newton refinement over the points; those loops are
 # compiled with numba (`ladar_core.matchers.kernels`: one pass over the points each, where NumPy
-# needed tens of whole-array calls), which puts the improved matcher at about 1.5 times the
-# thesis-exact one's time and a little over half of Open3D's point-to-plane ICP's, at ICP's
-# accuracy or better (the table above; `make bench` gives the same comparison on 500 pairs).
+# needed tens of whole-array calls), which puts the improved matcher under one and a half times
+# the thesis-exact one's time and at half to two thirds of Open3D's point-to-plane ICP's, at
+# ICP's accuracy or better (the table above; `make bench` gives the same comparison on 500 pairs).
 # Timings vary by a factor of about two with the machine and its load; the ratios are steadier.
 # (In an odometry run each scan is prepared once and serves as reference for the next, which
 # saves a little more.)
@@ -1127,4 +1127,4 @@ write_results(RESULTS_DIR, "03_histogram_method", results)
 #   between scans, as the improved matcher does, removes both.
 # * The improved matcher (line-fit directions, soft bins, prior windows, per-axis evidence,
 #   point-to-line refinement) reaches about 2 mm and 0.01° per pair, like point-to-plane ICP, in
-#   a little over half ICP's time (its loops over the points compiled with numba).
+#   half to two thirds of ICP's time (its loops over the points compiled with numba).
