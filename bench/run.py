@@ -268,6 +268,30 @@ def _print_matchers(case: dict) -> None:
             f"{row['sim_rotation_error_deg_median']:>8.4f} "
             f"{row['sim_rotation_error_deg_p95']:>8.4f} {row['sim_unusable']:>8d}"
         )
+    goals, rows = case["goals"], case["matchers"]
+    thesis, improved = rows["thesis (filter 0)"], rows["histogram"]
+    icp = rows["icp point-to-plane"]
+    speedup = icp["sim_median_ms"] / improved["sim_median_ms"]
+    as_accurate = (
+        improved["sim_translation_error_mm_median"] <= icp["sim_translation_error_mm_median"]
+        and improved["sim_rotation_error_deg_median"] <= icp["sim_rotation_error_deg_median"]
+    )
+    for text, met in (
+        (
+            f"thesis-exact {thesis['sim_median_ms']:.3f} ms <= {goals['thesis_ms']} ms",
+            thesis["sim_median_ms"] <= goals["thesis_ms"],
+        ),
+        (
+            f"improved {improved['sim_median_ms']:.3f} ms <= {goals['histogram_ms']} ms",
+            improved["sim_median_ms"] <= goals["histogram_ms"],
+        ),
+        (
+            f"improved {speedup:.2f}x faster than ICP point-to-plane (goal "
+            f"{goals['speedup_over_icp']:g}x), {'as' if as_accurate else 'less'} accurate",
+            speedup >= goals["speedup_over_icp"] and as_accurate,
+        ),
+    ):
+        print(f"  goal {'met' if met else 'not met'}: {text}")
 
 
 def main(argv=None) -> int:
