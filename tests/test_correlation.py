@@ -79,3 +79,42 @@ def test_soft_histogram_refuses_non_finite_values_and_mismatched_weights():
         soft_circular_histogram([0.5, 1.0], 4.0, 400, [1.0, np.nan])
     with pytest.raises(ValueError, match="weights of shape"):
         soft_circular_histogram([0.5, 1.0], 4.0, 400, [1.0, 2.0, 3.0])
+
+
+def test_rotation_peak_searches_its_window_across_the_wrap_and_reports_the_runner_up():
+    from ladar_core.matchers.kernels import rotation_peak
+
+    curve = np.zeros(360)
+    curve[[358, 3, 10, 180]] = [5.0, 4.0, 2.0, 9.0]  # the 180 is outside every window below
+    # Window 350..10 (start -10, reach 10): the peak at 358 wins, the next best outside its
+    # lobe of 2 bins is the 4 at bin 3.
+    k, second = rotation_peak(curve, -10, 10, 1.0, math.inf, 2)
+    assert (k, second) == (358, 4.0)
+    # A narrow prior around bin 3 (sigma 2 bins) prefers it to the higher but farther 358.
+    k, _ = rotation_peak(curve, -7, 10, 1.0, 2.0, 2)
+    assert k == 3
+    # Nothing outside the lobe: the runner-up is 0.
+    assert rotation_peak(np.r_[1.0, np.zeros(9)], 0, 1, 1.0, math.inf, 5)[1] == 0.0
+
+
+def test_translation_peaks_take_the_deviation_from_the_expected_shift_modulo_the_window():
+    from ladar_core.matchers.kernels import translation_peaks
+
+    window, n = 4.0, 400
+    shifts = np.arange(n) * window / n
+    shifts = np.where(shifts >= window / 2, shifts - window, shifts)
+    curves = np.zeros((2, n))
+    curves[0, 395] = 1.0  # shift -0.05 m
+    curves[0, 150] = 3.0  # shift 1.5 m: higher, but beyond the 1 m half-width
+    curves[1, 10] = 1.0  # shift 0.10 m
+    best, deviation = translation_peaks(
+        curves, shifts, np.array([1.98, 0.0]), window, 1.0, math.inf
+    )
+    # Row 0 expects 1.98 m: the -0.05 m shift is 1.97 m away (modulo 4 m), beyond the 1 m
+    # half-width; the 1.5 m shift is 0.48 m away and wins.
+    assert best[0] == 150 and deviation[0] == pytest.approx(-0.48)
+    assert best[1] == 10 and deviation[1] == pytest.approx(0.10)
+    best, deviation = translation_peaks(curves, shifts, np.array([-1.98, 0.0]), window, 1.0, 0.1)
+    # Expecting -1.98 m: the -0.05 m shift is 1.93 m away; the 1.5 m one is 0.52 m away across
+    # the wrap of the window.
+    assert best[0] == 150 and deviation[0] == pytest.approx(-0.52)

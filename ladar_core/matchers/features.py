@@ -70,9 +70,14 @@ def split_runs(points: np.ndarray, bearings: np.ndarray, *, gap_factor: float, m
     numpy.ndarray, shape (m,)
         Stretch index per point.
     """
-    points = np.ascontiguousarray(np.asarray(points, dtype=np.float64).reshape(-1, 2))
-    ranges = np.hypot(points[:, 0], points[:, 1])
+    points = np.ascontiguousarray(points, dtype=np.float64)
     bearings = np.ascontiguousarray(bearings, dtype=np.float64)
+    if points.ndim != 2 or points.shape[1:] != (2,) or bearings.shape != points.shape[:1]:
+        raise ValueError(
+            f"Expected points of shape (m, 2) and bearings of shape (m,), got {points.shape} "
+            f"and {bearings.shape}"
+        )
+    ranges = np.hypot(points[:, 0], points[:, 1])
     run, _ = kernels.stretches(points, ranges, bearings, float(gap_factor), float(min_gap))
     return run.astype(np.intp, copy=False)
 

@@ -2,9 +2,11 @@
 
 Each function here is one step of the method that numpy could only express as many whole-array
 passes (tens of calls of a few microseconds each on 720 points): the local line fits, the soft
-histograms and the point-to-line Gauss–Newton loop. Compiled, each is one pass over the points.
+histograms, the search for correlation peaks and the point-to-line Gauss–Newton loop. Compiled,
+each is one pass over the points.
 The callers in :mod:`.features`, :mod:`.correlation` and :mod:`.histogram` check their inputs and
-give the results their meaning; these functions take contiguous float64 arrays and trust them.
+give the results their meaning; these functions take float64 arrays of the documented shapes and
+do not check them (numba does not check indices either).
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ REFINE_SINGULAR = 3
 
 
 @njit(cache=True, nogil=True)
-def stretches(points, ranges, bearings, gap_factor, min_gap):  # pragma: no cover - compiled
+def stretches(points, ranges, bearings, gap_factor, min_gap):
     """Stretch index per point and the distance from each point to the next (see
     :func:`.features.split_runs`).
 
@@ -77,7 +79,7 @@ def line_fits(
     min_gap,
     min_neighbours,
     min_linearity,
-):  # pragma: no cover - compiled
+):
     """Total-least-squares line through each point's neighbours (see
     :func:`.features.local_geometry`).
 
@@ -159,7 +161,7 @@ def line_fits(
 
 
 @njit(cache=True, nogil=True)
-def soft_histograms(values, period, bins, weights):  # pragma: no cover - compiled
+def soft_histograms(values, period, bins, weights):
     """Soft (linearly interpolated) histograms modulo ``period``, one per row.
 
     Parameters
@@ -187,7 +189,7 @@ def soft_histograms(values, period, bins, weights):  # pragma: no cover - compil
 
 
 @njit(cache=True, nogil=True)
-def _add_soft(hist, row, position, w, bins):  # pragma: no cover - compiled
+def _add_soft(hist, row, position, w, bins):
     """Split weight ``w`` at ``position`` (in bins, any real) between its two nearest bins."""
     lower = math.floor(position)
     frac = position - lower
@@ -199,9 +201,7 @@ def _add_soft(hist, row, position, w, bins):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True)
-def axis_histograms(
-    points, normals, weights, onto, turn, across, period, bins
-):  # pragma: no cover - compiled
+def axis_histograms(points, normals, weights, onto, turn, across, period, bins):
     """Soft distance histograms of the points along two axes, each from the points whose wall
     runs across that axis (see ``HistogramMatcher._axis_weights``).
 
@@ -244,7 +244,7 @@ def axis_histograms(
 
 
 @njit(cache=True, nogil=True)
-def _prior_score(value, deviation, sigma):  # pragma: no cover - compiled
+def _prior_score(value, deviation, sigma):
     """A correlation value weighed by the prior's Gaussian (to choose a peak, not to place it)."""
     if not math.isfinite(sigma):
         return value
@@ -253,7 +253,7 @@ def _prior_score(value, deviation, sigma):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True)
-def rotation_peak(curve, start, reach, bin_width, sigma, lobe):  # pragma: no cover - compiled
+def rotation_peak(curve, start, reach, bin_width, sigma, lobe):
     """The best bin of a circular correlation within ``[start, start + 2 reach]`` (bins, taken
     modulo its length), weighed by the prior, and the highest value outside its lobe.
 
@@ -279,9 +279,7 @@ def rotation_peak(curve, start, reach, bin_width, sigma, lobe):  # pragma: no co
 
 
 @njit(cache=True, nogil=True)
-def translation_peaks(
-    curves, shifts, expected, window, half_width, sigma
-):  # pragma: no cover - compiled
+def translation_peaks(curves, shifts, expected, window, half_width, sigma):
     """Per row, the best shift of a distance correlation within ``half_width`` of the expected
     one (modulo the window), weighed by the prior.
 
@@ -309,7 +307,7 @@ def translation_peaks(
 
 
 @njit(cache=True, nogil=True)
-def _nearest_in_bearing(px, py, bearings, closed):  # pragma: no cover - compiled
+def _nearest_in_bearing(px, py, bearings, closed):
     """Index of the beam of ``bearings`` (increasing) nearest in bearing to the point."""
     m = bearings.size
     b = math.atan2(py, px)
@@ -335,7 +333,7 @@ def _nearest_in_bearing(px, py, bearings, closed):  # pragma: no cover - compile
 
 
 @njit(cache=True, nogil=True)
-def _solve_damped(h, g, damping):  # pragma: no cover - compiled
+def _solve_damped(h, g, damping):
     """``-(h + damping * diag(1, 1, 0))^-1 g`` for a symmetric 3 x 3 ``h`` by Cramer's rule on
     its unit-diagonal scaling; all NaN when the diagonal is not positive or the scaled matrix is
     singular."""
@@ -372,7 +370,7 @@ def point_to_line_refinement(
     min_gate,
     cos_normal,
     min_inliers,
-):  # pragma: no cover - compiled
+):
     """Gauss–Newton on the distances of the moved ``source`` points to ``target``'s local lines.
 
     Correspondences are by bearing (the target beam nearest in bearing to the moved point), kept
