@@ -118,3 +118,9 @@ def test_translation_peaks_take_the_deviation_from_the_expected_shift_modulo_the
     # Expecting -1.98 m: the -0.05 m shift is 1.93 m away; the 1.5 m one is 0.52 m away across
     # the wrap of the window.
     assert best[0] == 150 and deviation[0] == pytest.approx(-0.52)
+
+
+@pytest.mark.parametrize(("period", "bins"), [(4.0, 0), (4.0, 2.5), (0.0, 10), (np.inf, 10)])
+def test_soft_histogram_refuses_a_bad_period_or_bin_count(period, bins):
+    with pytest.raises(ValueError, match=r"bins|period"):
+        soft_circular_histogram([0.5, 1.0], period, bins)

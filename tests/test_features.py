@@ -86,3 +86,19 @@ def test_points_that_do_not_match_the_valid_beams_are_refused():
         local_geometry(scan, points=np.zeros((19, 2)))
     empty = local_geometry(Scan(ranges=np.full(5, np.nan), angles=np.arange(5.0), max_range=8.0))
     assert empty.points.shape == (0, 2) and empty.weight.shape == (0,)
+
+
+@pytest.mark.parametrize(
+    ("setting", "message"),
+    [
+        ({"half_window": 0}, "half_window"),
+        ({"half_window": -3}, "half_window"),
+        ({"min_neighbours": 0}, "min_neighbours"),
+        ({"max_extent": 0.0}, "max_extent"),
+        ({"gap_factor": np.nan}, "gap_factor"),
+    ],
+)
+def test_settings_the_fits_cannot_use_are_refused(setting, message):
+    scan = Scan(ranges=np.full(20, 3.0), angles=np.radians(np.arange(20.0)), max_range=80.0)
+    with pytest.raises(ValueError, match=message):
+        local_geometry(scan, **setting)

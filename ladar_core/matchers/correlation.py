@@ -62,7 +62,17 @@ def soft_circular_histogram(values, period: float, bins: int, weights=None) -> n
     Returns
     -------
     numpy.ndarray, shape (bins,) or (rows, bins)
+
+    Raises
+    ------
+    ValueError
+        For values or weights that are not finite, weights of another shape, no bins, or a
+        period that is not positive.
     """
+    if not (isinstance(bins, int | np.integer) and bins >= 1):
+        raise ValueError(f"Expected a whole number of bins, at least 1, got {bins!r}")
+    if not (np.isfinite(period) and period > 0):
+        raise ValueError(f"Expected a positive period, got {period!r}")
     values = np.asarray(values, dtype=np.float64)
     rows = values.reshape(-1, values.shape[-1]) if values.ndim else values.reshape(1, 1)
     if weights is None:

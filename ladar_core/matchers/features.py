@@ -117,7 +117,19 @@ def local_geometry(
     Returns
     -------
     LocalGeometry
+
+    Raises
+    ------
+    ValueError
+        For ``points`` that are not one row per valid beam, or settings the fits cannot use.
     """
+    if not (isinstance(half_window, int | np.integer) and half_window >= 1):
+        raise ValueError(f"Expected a half_window of at least 1 point, got {half_window!r}")
+    if not (isinstance(min_neighbours, int | np.integer) and min_neighbours >= 1):
+        raise ValueError(f"Expected min_neighbours of at least 1, got {min_neighbours!r}")
+    for name, value in (("max_extent", max_extent), ("gap_factor", gap_factor)):
+        if not (np.isfinite(value) and value > 0):
+            raise ValueError(f"Expected a positive {name}, got {value!r}")
     valid = scan.valid
     pts = scan.points() if points is None else np.ascontiguousarray(points, dtype=np.float64)
     bearings = scan.angles[valid]
