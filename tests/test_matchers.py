@@ -346,6 +346,16 @@ def test_a_setting_the_matcher_does_not_have_is_named_with_its_settings(cls):
         make_matcher(cls.name, bogus=1)
 
 
+@pytest.mark.parametrize(
+    "setting",
+    [{"half_window": 0}, {"refine_iterations": 0}, {"refine_max_points": 2.5}, {"max_extent": 0}],
+)
+def test_improved_matcher_refuses_settings_its_fits_cannot_use(setting):
+    name = next(iter(setting))
+    with pytest.raises(ValueError, match=name):
+        HistogramMatcher(**setting)
+
+
 def test_a_reference_reused_as_keyframe_gives_the_match_from_scratch():
     # The reference's main direction, distance spectra and bearing table are kept with it after
     # its first match; later matches against it must not depend on that.

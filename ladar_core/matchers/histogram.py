@@ -134,10 +134,15 @@ class HistogramConfig:
             "max_rotation_deg",
             "refine_gate",
             "min_gate",
+            "max_extent",
         ):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"Expected a positive {name}, got {value!r}")
+        for name in ("half_window", "refine_iterations", "refine_max_points"):
+            value = getattr(self, name)
+            if not (isinstance(value, int) and value >= 1):
+                raise ValueError(f"Expected a whole {name} of at least 1, got {value!r}")
         check_filter_setting(self.filter_setting)
         if abs(360.0 / self.angle_bin_deg - round(360.0 / self.angle_bin_deg)) > 1e-6:
             raise ValueError(f"Expected angle_bin_deg to divide 360, got {self.angle_bin_deg!r}")
