@@ -671,13 +671,14 @@ plt.show()
 
 # %% [markdown]
 # Look at the lower left of each panel: that is where a matcher is both fast and accurate. The
-# thesis-exact matcher is the fastest everywhere and the least accurate, by two orders of
-# magnitude or more on the flights and several times on the log. Point-to-point ICP drifts tens
-# of centimetres a minute on the flights: it pulls each point to a point of the other scan's
-# sampled wall, not to the wall. The improved histogram matcher, point-to-plane ICP and the line
-# matcher share the bottom of the flight panels, within an order of magnitude of one another at
-# one to three milliseconds per scan; on the log's 180° scans at 1° the line matcher falls back and
-# declines more matches (the table's unusable column).
+# thesis-exact matcher is the fastest on the flights (on the logs' 180-point scans the ICP
+# matchers are about as fast) and the least accurate, by two orders of magnitude or more on the
+# flights and several times on the log. Point-to-point ICP drifts tens of centimetres a minute on
+# the flights: it pulls each point to a point of the other scan's sampled wall, not to the wall.
+# The improved histogram matcher, point-to-plane ICP and the line matcher share the bottom of the
+# flight panels, within a factor of five of one another at half a millisecond to two milliseconds
+# per scan; on the log's 180° scans at 1° the line matcher falls back and declines more matches
+# (the table's unusable column).
 
 # %%
 bands = summarize(runs, by=["label"])
