@@ -561,7 +561,7 @@ span_table
 # ## How exact are the relations themselves?
 #
 # A reference has errors of its own; Kümmerle's relations were derived from a SLAM solution and
-# checked by hand, and the paper gives no figure for their precision. Two checks from the files:
+# checked by hand, and the paper gives no figure for their precision. Checks from the files:
 #
 # * **Triangles.** Where the relations hold a → b, b → c and a → c, true relations compose
 #   exactly: (a → b) ∘ (b → c) = a → c. `ladar_core.metrics.relation_closures` scores each such
@@ -587,7 +587,7 @@ def along_across(times, poses, relations):
     return along, across
 
 
-results["relation_closures"], direction_rows = {}, {}
+results["relation_closures"], direction_rows, direction_errors = {}, {}, {}
 results["short_by_direction"] = {name: {} for name in LOGS}
 for name in LOGS:
     closures = relation_closures(relations_all[name])
@@ -605,6 +605,7 @@ for name in LOGS:
     }
     for label, (times, poses) in estimates.items():
         along, across = along_across(times, poses, relations[name])
+        direction_errors[(name, label)] = (along, across)
         record = {
             "relations": int(along.size),
             "along_mean_m": float(np.abs(along).mean()),
@@ -640,22 +641,96 @@ closure_table = pd.DataFrame(
 closure_table
 
 # %%
+fig, axes = plt.subplots(1, len(LOGS), figsize=(12, 3.8), sharey=True)
+for ax, name in zip(axes, LOGS, strict=True):
+    groups, labels = [], []
+    for label in ("laser (default)", "wheel odometry"):
+        along, across = direction_errors[(name, label)]
+        groups += [100 * np.abs(along), 100 * np.abs(across)]
+        labels += [f"{label}\nalong", f"{label}\nacross"]
+    ax.boxplot([np.maximum(g, 1e-3) for g in groups], showfliers=False)
+    ax.set_xticks(range(1, len(labels) + 1), labels, fontsize=8)
+    ax.set_yscale("log")
+    ax.set_title(f"{LOGS[name]}: relations ≤ {SHORT_SPAN:g} s with motion")
+axes[0].set_ylabel("|error| (cm), quartiles and 1.5 IQR")
+fig.tight_layout()
+plt.show()
 print("relations ≤ 10 s with motion: mean (median) |error| along and across the motion, cm")
 pd.DataFrame(direction_rows, index=["relations", "along", "across"]).T
 
 # %% [markdown]
-# The triangles all join times minutes apart (loop closures; the shortest span is printed), so
-# they speak for the long relations: there the reference disagrees with itself by about 2 cm on
-# Intel and about 6 cm on ACES, an implied 1 cm and 3 cm per relation. The short relations form
-# no triangles, but on ACES the direction split and the span table above point the same way:
-# its short-span error hardly grows with the span (compare 0–1 s with 1–2 s and 2–5 s in the
-# span table), lies mostly along the direction of travel, and the logs' wheel odometry, an
-# estimator independent of the laser, shows the same along-track excess with little across. An
-# estimator's own error grows with the span; a floor common to laser and wheels that does not
-# grow is more likely in the reference (the SLAM behind it is as blind along a corridor as our
-# matchers are) or in when each scan was taken. It also sits above the goal: if ACES's short
-# relations carry the 3 cm its triangles imply, no estimate can score 2 cm on them. We leave
-# the goal as it is and report it missed, with this as the reason we found.
+# A third check explains that floor. Compare each short relation with the logs' own wheel
+# odometry over the same two stamps, in the robot's frame at the first one: how many relations
+# carry exactly the wheel odometry's translation (within 0.1 mm), how many differ from it by
+# exactly 5 cm (within 0.1 mm), and how many of the differences' components, forward and
+# sideways, lie within 1 mm of a whole multiple of 5 cm.
+
+
+# %%
+def wheel_lattice(log, relations):
+    """How the relations up to ``SHORT_SPAN`` s differ from the log's wheel odometry: shares of
+    equal translations (0.1 mm), of differences of exactly 5 cm (0.1 mm), and of difference
+    components (robot frame at ``t1``) within 1 mm of a multiple of 5 cm; and the direction of
+    the 5 cm differences (share within 20 deg of the robot's forward or backward axis)."""
+    short = relations.span <= SHORT_SPAN
+    keys, first = np.unique(stamp_keys(log.times), return_index=True)
+    a = first[np.searchsorted(keys, stamp_keys(relations.t1[short]))]
+    b = first[np.searchsorted(keys, stamp_keys(relations.t2[short]))]
+    difference = (
+        relations.motion[short, :2] - relative(log.robot_poses[a], log.robot_poses[b])[:, :2]
+    )
+    size = np.hypot(*difference.T)
+    five = np.abs(size - 0.05) < 1e-4
+    steps = difference / 0.05
+    heading = np.degrees(np.abs(np.arctan2(difference[five, 1], difference[five, 0])))
+    along = (heading < 20) | (heading > 160)
+    return {
+        "relations": int(short.sum()),
+        "equal_share": float(np.mean(size < 1e-4)),
+        "five_cm_share": float(np.mean(five)),
+        "lattice_component_share": float(np.mean(np.abs(steps - np.round(steps)) < 0.02)),
+        "five_cm_along_share": float(np.mean(along)) if five.any() else 0.0,
+    }
+
+
+results["wheel_lattice"] = {name: wheel_lattice(logs[name], relations_all[name]) for name in LOGS}
+pd.DataFrame(
+    {
+        LOGS[name]: [
+            rec["relations"],
+            f"{100 * rec['equal_share']:.0f} %",
+            f"{100 * rec['five_cm_share']:.0f} %",
+            f"{100 * rec['five_cm_along_share']:.0f} %",
+            f"{100 * rec['lattice_component_share']:.0f} %",
+        ]
+        for name, rec in results["wheel_lattice"].items()
+    },
+    index=[
+        f"relations ≤ {SHORT_SPAN:g} s (whole file)",
+        "translation equal to the wheel odometry's",
+        "translation 5 cm from the wheel odometry's",
+        "… of those, along the robot's forward axis",
+        "difference components on a 5 cm lattice",
+    ],
+)
+
+# %% [markdown]
+# The triangles all join times minutes apart (loop closures; the shortest span is printed), so they
+# speak for the long relations: there the reference disagrees with itself by about 2 cm on Intel and
+# about 6 cm on ACES, an implied 1 cm and 3 cm per relation. The short relations form no triangles,
+# but the other two checks show where ACES's floor comes from. Four in five of its short relations
+# are the log's wheel odometry, either unchanged (39 %) or moved by one 5 cm step (39 %), that step
+# mostly forward or backward: the reference behind them looks like the odometry corrected on a 5 cm
+# grid (as a grid-search scan matcher would), not a free estimate. On such relations the wheel
+# odometry scores zero or exactly 5 cm, and any other estimate, however good, differs from the
+# reference by its rounding, along the direction of travel, which is what the direction split and
+# the flat span table show for the laser (its error hardly grows from 0–1 s to 1–2 s and 2–5 s).
+# Intel's short relations carry the wheel odometry's translation unchanged in a fifth of the cases
+# and seldom differ from it by exactly 5 cm. The 2 cm goal on ACES therefore asks for less than the
+# reference's own resolution, and "beating the wheel odometry" there means beating relations partly
+# made from it. We leave the goals as they are, report ACES's missed, and give this as the reason we
+# found.
+
 
 # %% [markdown]
 # ## The maps
@@ -1055,9 +1130,10 @@ write_results(RESULTS_DIR, "10_real_data", results)
 #   log's own wheel odometry there; on all relations it is dominated by the long loop-closing
 #   relations, whose error for any odometry is its accumulated drift.
 # * The reference is not exact either: its triangles of loop-closing relations fail to close by
-#   about 2 cm (Intel) and 6 cm (ACES), and on ACES the short-span error of laser and wheels
-#   alike stays flat with the span and lies along the direction of travel, which puts a floor
-#   near the 2 cm goal that no estimator can go under.
+#   about 2 cm (Intel) and 6 cm (ACES), and four in five of ACES's short relations are the
+#   wheel odometry unchanged or moved by exactly 5 cm. Against a reference on a 5 cm grid the
+#   laser's error stays flat with the span and lies along the direction of travel; the 2 cm goal
+#   on ACES asks for less than that grid.
 # * The maps drawn from the estimated poses are sharp locally and doubled where the robot came
 #   back after drift had set in; the trajectories of the matchers and the wheel odometry part
 #   where one of them drifts or fails.
