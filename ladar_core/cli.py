@@ -38,7 +38,7 @@ from .io import (
 from .io.rosbag import read_rosbag_scans
 from .io.tum import quaternions_from_euler
 from .matchers import MATCHERS, make_matcher
-from .metrics import read_relations, relation_errors, run_errors
+from .metrics import read_relations, relation_closures, relation_errors, run_errors
 from .odometry import REVISIT_MODES, OdometryConfig, run_odometry
 from .quadrotor import PROFILE_NAMES, builtin_profile
 from .scan import ScanSequence
@@ -248,6 +248,8 @@ def _cmd_evaluate(args) -> int:
         }
         if args.max_dt is not None:
             report[f"span_le_{args.max_dt:g}s"] = errors.within(args.max_dt).summary()
+        # How far the reference disagrees with itself: its triangles a->b, b->c, a->c.
+        report["reference_triangles"] = relation_closures(relations).summary()
         if errors.missing:
             _say(
                 f"{errors.missing} of {len(relations)} relations have a stamp that "
@@ -267,7 +269,17 @@ def _cmd_evaluate(args) -> int:
     for key, values in report.items():
         if not isinstance(values, dict):
             continue
-        if "relations" in values:
+        if key == "reference_triangles":
+            if values["relations"]:
+                print(
+                    f"{'reference':>12}: {values['relations']} "
+                    f"triangle{'' if values['relations'] == 1 else 's'} of relations close "
+                    f"to {values['translation_mean_m']:.4f} ± {values['translation_std_m']:.4f} m, "
+                    f"{values['rotation_mean_deg']:.3f} ± {values['rotation_std_deg']:.3f} deg"
+                )
+            else:
+                print(f"{'reference':>12}: no triangles of relations to check it against itself")
+        elif "relations" in values:
             print(
                 f"{key:>12}: {values['relations']} relations, translation "
                 f"{values['translation_mean_m']:.4f} ± {values['translation_std_m']:.4f} m, "
@@ -447,7 +459,8 @@ def _parser() -> argparse.ArgumentParser:
             "Score a TUM trajectory with the relation metric of Kummerle et al. (2009) against a "
             ".relations file (mean and standard deviation of translational and rotational "
             "error), or against a true TUM trajectory (errors along the run, drift per minute, "
-            "1 s relative pose error)."
+            "1 s relative pose error). With relations it also reports how well the relations "
+            "agree with each other: the closure error of every triangle a->b, b->c, a->c."
         ),
     )
     ev.add_argument("estimate", type=Path, metavar="EST.tum")

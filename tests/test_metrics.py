@@ -147,6 +147,16 @@ def test_ladar_evaluate_with_relations_prints_json(tmp_path):
     report = json.loads(result.stdout)
     assert report["all"]["translation_mean_m"] == pytest.approx(0.25, abs=1e-6)
     assert report["span_le_1.5s"]["relations"] == 1
+    assert report["reference_triangles"]["relations"] == 0  # two relations make no triangle
+    # With a third relation the triangle 10 -> 11 -> 12 against 10 -> 12 misses by 0.5 m.
+    rows.append([11, 12, 1, 0, 0, 0, 0, 0])
+    rel = _write_relations(tmp_path / "r3.relations", rows)
+    result = _evaluate(tmp_path / "est.tum", "--relations", rel, "--json")
+    triangles = json.loads(result.stdout)["reference_triangles"]
+    assert triangles["relations"] == 1
+    assert triangles["translation_mean_m"] == pytest.approx(0.5, abs=1e-6)
+    text = _evaluate(tmp_path / "est.tum", "--relations", rel)
+    assert text.returncode == 0 and "1 triangle of relations close to 0.5000" in text.stdout
 
 
 def test_ladar_evaluate_against_a_truth(tmp_path):
