@@ -109,6 +109,15 @@ def scores(errors):
     return {"all": errors.summary(), "short": errors.within(SHORT_SPAN).summary()}
 
 
+def per_log_table(records, rows, first=None):
+    """A table with one column per log of ``records`` ({log: record}) and one row per
+    ``(label, format)`` of ``rows`` (``format`` turns a record into the cell); ``first``, an
+    optional ``{title: cells}``, goes before the logs' columns."""
+    columns = dict(first or {})
+    columns.update({LOGS[name]: [cell(rec) for _, cell in rows] for name, rec in records.items()})
+    return pd.DataFrame(columns, index=[label for label, _ in rows])
+
+
 print("matchers run:", ", ".join(CONFIGS))
 
 # %% [markdown]
@@ -200,27 +209,19 @@ for name, report in stamps.items():
     summary["share_under_10ms"] = float(np.mean((intervals >= 0) & (intervals < 0.01)))
     summary["largest_step_back_s"] = float(-intervals.min()) if report.reversals else 0.0
     results["timestamps"][name] = summary
-stamp_table = pd.DataFrame(
-    {
-        "thesis (LD-OEM 1000)": ["10", "9–9.5", "gaps of 200 ms", "—", "—"],
-        **{
-            LOGS[name]: [
-                f"{s['nominal_rate_hz']:.2f}",
-                f"{s['effective_rate_hz']:.2f}",
-                f"{s['dropped_scans']} in {s['gaps']} gaps",
-                f"{100 * s['share_under_10ms']:.1f} %",
-                f"{s['reversals']} (up to {s['largest_step_back_s']:.2f} s)",
-            ]
-            for name, s in results["timestamps"].items()
-        },
-    },
-    index=[
-        "nominal rate (Hz)",
-        "effective rate (Hz)",
-        "dropped scans",
-        "intervals under 10 ms",
-        "stamps stepping back",
+stamp_table = per_log_table(
+    results["timestamps"],
+    [
+        ("nominal rate (Hz)", lambda s: f"{s['nominal_rate_hz']:.2f}"),
+        ("effective rate (Hz)", lambda s: f"{s['effective_rate_hz']:.2f}"),
+        ("dropped scans", lambda s: f"{s['dropped_scans']} in {s['gaps']} gaps"),
+        ("intervals under 10 ms", lambda s: f"{100 * s['share_under_10ms']:.1f} %"),
+        (
+            "stamps stepping back",
+            lambda s: f"{s['reversals']} (up to {s['largest_step_back_s']:.2f} s)",
+        ),
     ],
+    first={"thesis (LD-OEM 1000)": ["10", "9–9.5", "gaps of 200 ms", "—", "—"]},
 )
 stamp_table
 
@@ -619,23 +620,17 @@ for name in LOGS:
             f"{100 * record['along_mean_m']:.1f} ({100 * record['along_median_m']:.1f})",
             f"{100 * record['across_mean_m']:.1f} ({100 * record['across_median_m']:.1f})",
         ]
-closure_table = pd.DataFrame(
-    {
-        LOGS[name]: [
-            rec["relations"],
-            f"{rec['min_span_s']:.0f}",
-            f"{100 * rec['translation_mean_m']:.1f} ± {100 * rec['translation_std_m']:.1f}",
-            f"{rec['rotation_mean_deg']:.2f}",
-            f"{100 * rec['per_relation_m']:.1f}",
-        ]
-        for name, rec in results["relation_closures"].items()
-    },
-    index=[
-        "triangles in the file",
-        "shortest span a → c (s)",
-        "closure error (cm), mean ± σ",
-        "closure error (deg), mean",
-        "implied error of one relation (cm)",
+closure_table = per_log_table(
+    results["relation_closures"],
+    [
+        ("triangles in the file", lambda r: r["relations"]),
+        ("shortest span a → c (s)", lambda r: f"{r['min_span_s']:.0f}"),
+        (
+            "closure error (cm), mean ± σ",
+            lambda r: f"{100 * r['translation_mean_m']:.1f} ± {100 * r['translation_std_m']:.1f}",
+        ),
+        ("closure error (deg), mean", lambda r: f"{r['rotation_mean_deg']:.2f}"),
+        ("implied error of one relation (cm)", lambda r: f"{100 * r['per_relation_m']:.1f}"),
     ],
 )
 closure_table
@@ -694,23 +689,23 @@ def wheel_lattice(log, relations):
 
 
 results["wheel_lattice"] = {name: wheel_lattice(logs[name], relations_all[name]) for name in LOGS}
-pd.DataFrame(
-    {
-        LOGS[name]: [
-            rec["relations"],
-            f"{100 * rec['equal_share']:.0f} %",
-            f"{100 * rec['five_cm_share']:.0f} %",
-            f"{100 * rec['five_cm_along_share']:.0f} %",
-            f"{100 * rec['lattice_component_share']:.0f} %",
-        ]
-        for name, rec in results["wheel_lattice"].items()
-    },
-    index=[
-        f"relations ≤ {SHORT_SPAN:g} s (whole file)",
-        "translation equal to the wheel odometry's",
-        "translation 5 cm from the wheel odometry's",
-        "… of those, along the robot's forward axis",
-        "difference components on a 5 cm lattice",
+per_log_table(
+    results["wheel_lattice"],
+    [
+        (f"relations ≤ {SHORT_SPAN:g} s (whole file)", lambda r: r["relations"]),
+        ("translation equal to the wheel odometry's", lambda r: f"{100 * r['equal_share']:.0f} %"),
+        (
+            "translation 5 cm from the wheel odometry's",
+            lambda r: f"{100 * r['five_cm_share']:.0f} %",
+        ),
+        (
+            "… of those, along the robot's forward axis",
+            lambda r: f"{100 * r['five_cm_along_share']:.0f} %",
+        ),
+        (
+            "difference components on a 5 cm lattice",
+            lambda r: f"{100 * r['lattice_component_share']:.0f} %",
+        ),
     ],
 )
 
