@@ -104,6 +104,16 @@ def relations_among(relations, times):
     return Relations(relations.t1[keep], relations.t2[keep], relations.motion[keep])
 
 
+def motions_between(times, poses, relations, keep):
+    """The motions ``(dx, dy, dtheta)`` of ``poses`` between the two stamps of each relation
+    selected by ``keep``, shape (K, 3), as the relations give theirs; every stamp must be among
+    ``times``."""
+    keys, first = np.unique(stamp_keys(times), return_index=True)
+    a = first[np.searchsorted(keys, stamp_keys(relations.t1[keep]))]
+    b = first[np.searchsorted(keys, stamp_keys(relations.t2[keep]))]
+    return relative(poses[a], poses[b])
+
+
 def scores(errors):
     """Full and short-span summaries of a RelationErrors."""
     return {"all": errors.summary(), "short": errors.within(SHORT_SPAN).summary()}
@@ -429,10 +439,7 @@ def step_length_ratio(times, poses, relations):
     """Least-squares slope of estimated against reference step length, relations up to
     ``SHORT_SPAN`` seconds whose two stamps are in ``times`` (1: no bias, < 1: too short)."""
     short = relations.span <= SHORT_SPAN
-    keys, first = np.unique(stamp_keys(times), return_index=True)
-    a = first[np.searchsorted(keys, stamp_keys(relations.t1[short]))]
-    b = first[np.searchsorted(keys, stamp_keys(relations.t2[short]))]
-    estimated = np.hypot(*relative(poses[a], poses[b])[:, :2].T)
+    estimated = np.hypot(*motions_between(times, poses, relations, short)[:, :2].T)
     reference = np.hypot(*relations.motion[short, :2].T)
     return float(estimated @ reference / (reference @ reference))
 
@@ -577,11 +584,8 @@ def along_across(times, poses, relations):
     """Errors (metres) of the relations up to ``SHORT_SPAN`` s with a reference motion over 5 cm,
     along that motion and across it, shape (K,) each; the stamps must all be in ``times``."""
     keep = (relations.span <= SHORT_SPAN) & (np.hypot(*relations.motion[:, :2].T) > 0.05)
-    keys, first = np.unique(stamp_keys(times), return_index=True)
-    a = first[np.searchsorted(keys, stamp_keys(relations.t1[keep]))]
-    b = first[np.searchsorted(keys, stamp_keys(relations.t2[keep]))]
     reference = relations.motion[keep, :2]
-    error = relative(poses[a], poses[b])[:, :2] - reference
+    error = motions_between(times, poses, relations, keep)[:, :2] - reference
     direction = reference / np.hypot(*reference.T)[:, None]
     along = np.einsum("ij,ij->i", error, direction)
     across = direction[:, 0] * error[:, 1] - direction[:, 1] * error[:, 0]
@@ -668,12 +672,8 @@ def wheel_lattice(log, relations):
     components (robot frame at ``t1``) within 1 mm of a multiple of 5 cm; and the direction of
     the 5 cm differences (share within 20 deg of the robot's forward or backward axis)."""
     short = relations.span <= SHORT_SPAN
-    keys, first = np.unique(stamp_keys(log.times), return_index=True)
-    a = first[np.searchsorted(keys, stamp_keys(relations.t1[short]))]
-    b = first[np.searchsorted(keys, stamp_keys(relations.t2[short]))]
-    difference = (
-        relations.motion[short, :2] - relative(log.robot_poses[a], log.robot_poses[b])[:, :2]
-    )
+    wheel = motions_between(log.times, log.robot_poses, relations, short)
+    difference = relations.motion[short, :2] - wheel[:, :2]
     size = np.hypot(*difference.T)
     five = np.abs(size - 0.05) < 1e-4
     steps = difference / 0.05
