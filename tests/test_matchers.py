@@ -357,8 +357,8 @@ def test_improved_matcher_refuses_settings_its_fits_cannot_use(setting):
 
 
 def test_a_reference_reused_as_keyframe_gives_the_match_from_scratch():
-    # The reference's main direction, distance spectra and bearing table are kept with it after
-    # its first match; later matches against it must not depend on that.
+    # The reference's main direction and distance spectra are kept with it after its first
+    # match; later matches against it must not depend on that.
     rng = np.random.default_rng(11)
     poses = [(3.0, 5.0, 0.2), (3.1, 5.05, 0.22), (3.25, 5.1, 0.26), (3.4, 5.2, 0.3)]
     scans = [
@@ -371,7 +371,7 @@ def test_a_reference_reused_as_keyframe_gives_the_match_from_scratch():
         assert reused.usable and fresh.usable
         np.testing.assert_array_equal(reused.pose, fresh.pose)
         np.testing.assert_array_equal(reused.covariance, fresh.covariance)
-    # A 180 deg scanner (an open scan: the bearing table ends instead of wrapping) the same way.
+    # A 180 deg scanner (an open scan: the search by bearing ends instead of wrapping) the same.
     lms = [simulate_scan(builtin_scene("ant"), LMS, p, noise_sigma=0.01, rng=rng) for p in poses]
     kept = HistogramMatcher()
     kept.match(lms[0], lms[1])

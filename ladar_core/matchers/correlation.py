@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from . import kernels
@@ -71,7 +73,7 @@ def soft_circular_histogram(values, period: float, bins: int, weights=None) -> n
     """
     if not (isinstance(bins, int | np.integer) and bins >= 1):
         raise ValueError(f"Expected a whole number of bins, at least 1, got {bins!r}")
-    if not (np.isfinite(period) and period > 0):
+    if not (math.isfinite(period) and period > 0):
         raise ValueError(f"Expected a positive period, got {period!r}")
     values = np.asarray(values, dtype=np.float64)
     rows = values.reshape(-1, values.shape[-1]) if values.ndim else values.reshape(1, 1)

@@ -11,6 +11,7 @@ says whether the point lies on a wall at all.
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
@@ -128,7 +129,7 @@ def local_geometry(
     if not (isinstance(min_neighbours, int | np.integer) and min_neighbours >= 1):
         raise ValueError(f"Expected min_neighbours of at least 1, got {min_neighbours!r}")
     for name, value in (("max_extent", max_extent), ("gap_factor", gap_factor)):
-        if not (np.isfinite(value) and value > 0):
+        if not (math.isfinite(value) and value > 0):
             raise ValueError(f"Expected a positive {name}, got {value!r}")
     valid = scan.valid
     pts = scan.points() if points is None else np.ascontiguousarray(points, dtype=np.float64)
