@@ -102,3 +102,11 @@ def test_settings_the_fits_cannot_use_are_refused(setting, message):
     scan = Scan(ranges=np.full(20, 3.0), angles=np.radians(np.arange(20.0)), max_range=80.0)
     with pytest.raises(ValueError, match=message):
         local_geometry(scan, **setting)
+
+
+def test_split_runs_refuses_points_and_bearings_of_different_lengths():
+    points = np.c_[np.arange(5.0), np.ones(5)]
+    with pytest.raises(ValueError, match=r"bearings of shape \(m,\), got \(5, 2\) and \(4,\)"):
+        split_runs(points, np.arange(4.0), gap_factor=6.0, min_gap=0.1)
+    with pytest.raises(ValueError, match="points of shape"):
+        split_runs(np.arange(5.0), np.arange(5.0), gap_factor=6.0, min_gap=0.1)
