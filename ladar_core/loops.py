@@ -1,0 +1,403 @@
+"""Loop closure: places seen before found again, and the odometry corrected by a pose graph.
+
+Scan-to-scan odometry keeps a small error per step, and on a long run it adds up: on the Intel
+log the heading drifts by tens of degrees, so a place seen again is metres from where the
+odometry puts it. :func:`close_loops` corrects a finished odometry run (offline) in five steps:
+
+1. *Nodes.* A scan becomes a node when the odometry has moved ``node_translation`` or turned
+   ``node_rotation_deg`` since the last node.
+2. *Candidates, by appearance.* Each node gets a descriptor that does not depend on the pose:
+   the histogram of its ranges. Among the older nodes at least ``min_travel`` metres of path
+   back, and within a radius that grows with that path (the odometry's error grows with it),
+   the ``candidates`` with the nearest descriptors are matched.
+3. *Matches, without a prior.* The histogram matcher searches the whole circle for the rotation
+   and its full translation window, so a loop is found however far the odometry has drifted
+   within those bounds. A match counts as a loop hypothesis when it is usable, not degenerate,
+   its inlier share is at least ``min_quality``, and its turn differs from the odometry's by no
+   more than a bound that also grows with the path.
+4. *Consistency.* A hypothesis is kept when another one between nearby nodes agrees with it
+   through the odometry (single wrong matches seldom agree with a neighbour's).
+5. *Pose graph.* Odometry steps and kept loops become edges of a pose graph
+   (:mod:`ladar_core.posegraph`); loops are robust edges, and the graph is solved with a
+   falling robust scale, so that loops the rest of the graph does not support lose their
+   weight. Every scan's pose follows its node.
+
+The short-span accuracy stays the odometry's; what changes is the error over long spans.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import numbers
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from .frames import compose, inverse, relative, wrap_angle
+from .matchers import make_matcher
+from .matchers.base import Matcher, MotionPrior
+from .odometry import OdometryResult
+from .posegraph import GraphSolution, optimize_pose_graph
+from .scan import Scan
+
+__all__ = ["LoopClosureConfig", "LoopClosureResult", "close_loops", "range_descriptor"]
+
+
+@dataclasses.dataclass(frozen=True)
+class LoopClosureConfig:
+    """Settings of :func:`close_loops`.
+
+    Attributes
+    ----------
+    node_translation, node_rotation_deg : float
+        Odometry motion (metres, degrees) since the last node that makes a scan a node.
+    min_travel : float
+        Path length, metres, between two nodes before a loop between them is looked for.
+    candidates : int
+        Older nodes matched per node (those with the nearest descriptors).
+    search_radius, radius_growth : float
+        A candidate must lie within ``search_radius + radius_growth * path`` metres of the node
+        in the odometry, ``path`` being the path length between them.
+    turn_bound_deg, turn_growth_deg : float
+        A loop's turn may differ from the odometry's by ``turn_bound_deg + turn_growth_deg *
+        path`` degrees at most.
+    min_quality : float
+        Least inlier share of a loop match.
+    consistency_window : int
+        Two hypotheses check each other when both of their nodes are this many nodes apart at
+        most.
+    min_partners : int
+        Agreeing neighbours a hypothesis needs to be kept (0 keeps every hypothesis).
+    odometry_sigma, odometry_sigma_per_metre : float
+        Standard deviation, metres, of an odometry edge's translation: a constant and a part
+        that grows with the step's length.
+    odometry_sigma_rotation_deg, odometry_sigma_rotation_per_metre_deg : float
+        The same for its heading, degrees (and degrees per metre).
+    odometry_sigma_rotation_per_turn : float
+        A part of the heading's standard deviation proportional to the step's turn.
+    loop_sigma, loop_sigma_rotation_deg : float
+        Standard deviation of a loop edge (metres, degrees).
+    robust_scales : tuple of float
+        The falling sequence of robust scales (squared errors) the graph is solved with.
+    descriptor_bins : int
+        Bins of the range histogram between 0 and ``descriptor_max_range`` metres.
+    descriptor_max_range : float
+        Ranges beyond this (metres) do not enter the descriptor.
+    """
+
+    node_translation: float = 0.3
+    node_rotation_deg: float = 10.0
+    min_travel: float = 5.0
+    candidates: int = 5
+    search_radius: float = 2.0
+    radius_growth: float = 0.25
+    turn_bound_deg: float = 10.0
+    turn_growth_deg: float = 0.3
+    min_quality: float = 0.7
+    consistency_window: int = 10
+    min_partners: int = 1
+    odometry_sigma: float = 0.01
+    odometry_sigma_per_metre: float = 0.02
+    odometry_sigma_rotation_deg: float = 0.2
+    odometry_sigma_rotation_per_metre_deg: float = 0.5
+    odometry_sigma_rotation_per_turn: float = 0.02
+    loop_sigma: float = 0.05
+    loop_sigma_rotation_deg: float = 1.0
+    robust_scales: tuple = (1e6, 1e4, 1e3, 100.0, 10.0)
+    descriptor_bins: int = 40
+    descriptor_max_range: float = 10.0
+
+    def __post_init__(self):
+        for name in ("candidates", "consistency_window", "descriptor_bins"):
+            value = getattr(self, name)
+            if not isinstance(value, numbers.Integral) or value < 1:
+                raise ValueError(f"{name} must be an integer of at least 1, got {value!r}")
+        if not isinstance(self.min_partners, numbers.Integral) or self.min_partners < 0:
+            raise ValueError(
+                f"min_partners must be a non-negative integer, got {self.min_partners!r}"
+            )
+        positive = (
+            "node_translation",
+            "node_rotation_deg",
+            "search_radius",
+            "turn_bound_deg",
+            "odometry_sigma",
+            "odometry_sigma_rotation_deg",
+            "loop_sigma",
+            "loop_sigma_rotation_deg",
+            "descriptor_max_range",
+        )
+        non_negative = (
+            "min_travel",
+            "radius_growth",
+            "turn_growth_deg",
+            "odometry_sigma_per_metre",
+            "odometry_sigma_rotation_per_metre_deg",
+            "odometry_sigma_rotation_per_turn",
+        )
+        for name in positive:
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be positive and finite, got {value!r}")
+        for name in non_negative:
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f"{name} must be non-negative and finite, got {value!r}")
+        if not 0 <= self.min_quality <= 1:
+            raise ValueError(f"min_quality must lie in [0, 1], got {self.min_quality!r}")
+        scales = tuple(float(s) for s in self.robust_scales)
+        if not scales or not all(math.isfinite(s) and s > 0 for s in scales):
+            raise ValueError(f"robust_scales must be positive numbers, got {self.robust_scales!r}")
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class LoopClosureResult:
+    """The odometry corrected by :func:`close_loops`.
+
+    Attributes
+    ----------
+    poses : numpy.ndarray, shape (K, 3)
+        Corrected poses of the odometry's scans (same order as ``OdometryResult.poses``).
+    nodes : numpy.ndarray of int, shape (N,)
+        Positions of the graph's nodes in the odometry's scans.
+    loops : numpy.ndarray of int, shape (L, 2)
+        Node pairs ``(i, j)`` of the loops kept, ``i`` the older.
+    loop_motions : numpy.ndarray, shape (L, 3)
+        The matched motion of each kept loop, in node ``i``'s frame.
+    loop_weights : numpy.ndarray, shape (L,)
+        Each kept loop's robust weight in the solved graph (near 0: the graph rejected it).
+    tried : int
+        Loop matches run.
+    hypotheses : int
+        Matches that passed the quality and turn checks.
+    graph : GraphSolution or None
+        The solved pose graph (None when no loop was kept and the odometry stands).
+    """
+
+    poses: np.ndarray
+    nodes: np.ndarray
+    loops: np.ndarray
+    loop_motions: np.ndarray
+    loop_weights: np.ndarray
+    tried: int
+    hypotheses: int
+    graph: GraphSolution | None
+
+    @property
+    def n_loops(self) -> int:
+        """Loops kept and trusted by the graph (robust weight at least 0.5)."""
+        return int(np.count_nonzero(self.loop_weights >= 0.5))
+
+
+def range_descriptor(scan: Scan, bins: int = 40, max_range: float = 10.0) -> np.ndarray:
+    """The histogram of a scan's valid ranges, normalised to sum 1 (a pose-free signature).
+
+    Parameters
+    ----------
+    scan : Scan
+    bins : int
+        Bins between 0 and ``max_range``.
+    max_range : float
+        Metres; longer ranges are left out.
+
+    Returns
+    -------
+    numpy.ndarray, shape (bins,)
+        All zeros for a scan with no valid range below ``max_range``.
+    """
+    ranges = scan.ranges[scan.valid]
+    counts = np.histogram(ranges, bins=int(bins), range=(0.0, float(max_range)))[0]
+    total = counts.sum()
+    return counts / total if total else counts.astype(float)
+
+
+def _pick_nodes(poses: np.ndarray, translation: float, rotation: float) -> np.ndarray:
+    nodes = [0]
+    for k in range(1, len(poses)):
+        step = relative(poses[nodes[-1]], poses[k])
+        if math.hypot(step[0], step[1]) >= translation or abs(step[2]) >= rotation:
+            nodes.append(k)
+    return np.asarray(nodes, dtype=np.int64)
+
+
+def _loop_matcher() -> Matcher:
+    return make_matcher(
+        "histogram", min_inlier_share=0.5, max_translation=2.0, max_rotation_deg=180.0
+    )
+
+
+def _hypotheses(scans, node_poses, path, descriptors, matcher, cfg, progress):
+    """Loop matches that pass the quality and turn checks: rows (i, j, x, y, psi, quality)."""
+    found = []
+    tried = 0
+    whole_turn = MotionPrior(pose=np.zeros(3), rotation_window=math.pi, translation_window=2.0)
+    for j in range(len(node_poses)):
+        if progress is not None:
+            progress(j)
+        older = np.flatnonzero(path[j] - path[:j] >= cfg.min_travel)
+        if not older.size:
+            continue
+        travelled = path[j] - path[older]
+        offset = np.hypot(*(node_poses[older, :2] - node_poses[j, :2]).T)
+        near = offset <= cfg.search_radius + cfg.radius_growth * travelled
+        older, travelled = older[near], travelled[near]
+        if not older.size:
+            continue
+        likeness = np.abs(descriptors[older] - descriptors[j]).sum(axis=1)
+        order = np.argsort(likeness, kind="stable")[: cfg.candidates]
+        turn_bounds = np.radians(cfg.turn_bound_deg + cfg.turn_growth_deg * travelled[order])
+        for i, turn_bound in zip(older[order], turn_bounds, strict=True):
+            tried += 1
+            result = matcher.match(scans[i], scans[j], whole_turn)
+            if not result.usable or result.degenerate or result.quality < cfg.min_quality:
+                continue
+            odometry_turn = relative(node_poses[i], node_poses[j])[2]
+            if abs(wrap_angle(result.pose[2] - odometry_turn)) > turn_bound:
+                continue
+            found.append((i, j, *result.pose, result.quality))
+    return np.asarray(found, dtype=float).reshape(-1, 6), tried
+
+
+def _consistent(hypotheses, node_poses, path, cfg) -> np.ndarray:
+    """Whether each hypothesis has enough neighbours that agree with it through the odometry."""
+    first = hypotheses[:, 0].astype(np.int64)
+    second = hypotheses[:, 1].astype(np.int64)
+    motions = hypotheses[:, 2:5]
+    partners = np.zeros(len(hypotheses), dtype=np.int64)
+    every = np.arange(len(hypotheses))
+    window = cfg.consistency_window
+    for a in every:
+        near = np.flatnonzero(
+            (np.abs(first - first[a]) <= window)
+            & (np.abs(second - second[a]) <= window)
+            & (every != a)
+        )
+        if not near.size:
+            continue
+        back = inverse(relative(node_poses[first[a]], node_poses[first[near]]))
+        ahead = relative(node_poses[second[a]], node_poses[second[near]])
+        predicted = compose(compose(back, motions[a]), ahead)
+        disagreement = relative(predicted, motions[near])
+        apart = np.abs(path[first[near]] - path[first[a]]) + np.abs(
+            path[second[near]] - path[second[a]]
+        )
+        agree = (np.hypot(disagreement[:, 0], disagreement[:, 1]) <= 0.1 + 0.02 * apart) & (
+            np.abs(disagreement[:, 2]) <= np.radians(1.0 + 0.5 * apart)
+        )
+        partners[a] = np.count_nonzero(agree)
+    return partners >= cfg.min_partners
+
+
+def _odometry_information(steps, cfg) -> np.ndarray:
+    length = np.hypot(steps[:, 0], steps[:, 1])
+    sigma = cfg.odometry_sigma + cfg.odometry_sigma_per_metre * length
+    sigma_rotation = (
+        math.radians(cfg.odometry_sigma_rotation_deg)
+        + math.radians(cfg.odometry_sigma_rotation_per_metre_deg) * length
+        + cfg.odometry_sigma_rotation_per_turn * np.abs(steps[:, 2])
+    )
+    information = np.zeros((len(steps), 3, 3))
+    information[:, 0, 0] = information[:, 1, 1] = sigma**-2
+    information[:, 2, 2] = sigma_rotation**-2
+    return information
+
+
+def close_loops(
+    scans: Sequence[Scan],
+    odometry: OdometryResult,
+    config: LoopClosureConfig | None = None,
+    *,
+    matcher: Matcher | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> LoopClosureResult:
+    """Correct a finished odometry run with the loops found in it.
+
+    Parameters
+    ----------
+    scans : sequence of Scan
+        The sequence the odometry ran on (``odometry.indices`` point into it).
+    odometry : OdometryResult
+        From :func:`ladar_core.odometry.run_odometry`.
+    config : LoopClosureConfig, optional
+    matcher : Matcher, optional
+        Matches loop candidates; by default the histogram matcher with the whole circle as
+        rotation window and a 50 % least inlier share (the odometry's own matcher works with a
+        prior and would miss loops after drift).
+    progress : callable, optional
+        Called with each node's number as the search reaches it.
+
+    Returns
+    -------
+    LoopClosureResult
+
+    Raises
+    ------
+    ValueError
+        When ``odometry`` does not fit ``scans`` (an index outside the sequence).
+    """
+    cfg = config or LoopClosureConfig()
+    indices = np.asarray(odometry.indices)
+    if indices.size and (indices.min() < 0 or indices.max() >= len(scans)):
+        raise ValueError(
+            f"the odometry uses scan indices up to {indices.max()}, "
+            f"but the sequence has {len(scans)} scans"
+        )
+    poses = np.asarray(odometry.poses, dtype=float)
+    nodes = _pick_nodes(poses, cfg.node_translation, math.radians(cfg.node_rotation_deg))
+    node_poses = poses[nodes]
+    steps = relative(node_poses[:-1], node_poses[1:])
+    path = np.r_[0.0, np.cumsum(np.hypot(steps[:, 0], steps[:, 1]))]
+    node_scans = [scans[int(indices[k])] for k in nodes]
+    descriptors = np.array(
+        [range_descriptor(s, cfg.descriptor_bins, cfg.descriptor_max_range) for s in node_scans]
+    ).reshape(len(nodes), cfg.descriptor_bins)
+    hypotheses, tried = _hypotheses(
+        node_scans, node_poses, path, descriptors, matcher or _loop_matcher(), cfg, progress
+    )
+    kept = (
+        hypotheses[_consistent(hypotheses, node_poses, path, cfg)]
+        if len(hypotheses)
+        else hypotheses
+    )
+    loops = kept[:, :2].astype(np.int64)
+    motions = kept[:, 2:5]
+    if not len(kept):
+        return LoopClosureResult(
+            poses=poses.copy(),
+            nodes=nodes,
+            loops=loops,
+            loop_motions=motions,
+            loop_weights=np.zeros(0),
+            tried=tried,
+            hypotheses=len(hypotheses),
+            graph=None,
+        )
+    loop_information = np.diag(
+        [cfg.loop_sigma**-2, cfg.loop_sigma**-2, math.radians(cfg.loop_sigma_rotation_deg) ** -2]
+    )
+    chain = np.c_[np.arange(len(nodes) - 1), np.arange(1, len(nodes))]
+    edges = np.r_[chain, loops]
+    measurements = np.r_[steps, motions]
+    information = np.r_[
+        _odometry_information(steps, cfg), np.broadcast_to(loop_information, (len(loops), 3, 3))
+    ]
+    robust = np.r_[np.zeros(len(steps), bool), np.ones(len(loops), bool)]
+    estimate = node_poses
+    for scale in cfg.robust_scales:
+        graph = optimize_pose_graph(
+            estimate, edges, measurements, information, robust=robust, robust_scale=float(scale)
+        )
+        estimate = graph.poses
+    owner = np.searchsorted(nodes, np.arange(len(poses)), side="right") - 1
+    corrected = compose(estimate[owner], relative(node_poses[owner], poses))
+    return LoopClosureResult(
+        poses=corrected,
+        nodes=nodes,
+        loops=loops,
+        loop_motions=motions,
+        loop_weights=graph.weights[len(steps) :],
+        tried=tried,
+        hypotheses=len(hypotheses),
+        graph=graph,
+    )

@@ -1,0 +1,117 @@
+"""Loop closure: a drifted simulated run pulled back, runs without loops left alone, bad input."""
+
+import collections
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from ladar_core.frames import compose, relative
+from ladar_core.loops import LoopClosureConfig, close_loops, range_descriptor
+from ladar_core.odometry import OdometryResult
+from ladar_core.scene import builtin_scene
+from ladar_core.sensors import get_sensor
+from ladar_core.simulate import simulate_scan
+
+SENSOR = get_sensor("ld-oem-1000")
+
+
+def _path(corners, spacing=0.25):
+    """Poses every ``spacing`` metres along straight legs between corners, heading along each."""
+    poses = []
+    for start, end in itertools.pairwise(corners):
+        start, end = np.asarray(start, float), np.asarray(end, float)
+        length = np.hypot(*(end - start))
+        heading = math.atan2(*(end - start)[::-1])
+        for s in np.arange(0.0, length, spacing):
+            poses.append([*(start + (end - start) * s / length), heading])
+    return np.array(poses)
+
+
+def _drifted_run(corners, turn_bias_deg, seed):
+    """Scans along a path in the ANT room and odometry whose every step turns a little too far."""
+    rng = np.random.default_rng(seed)
+    scene = builtin_scene("ant")
+    true = _path(corners)
+    scans = [
+        simulate_scan(scene, SENSOR, pose, time=0.1 * k, noise_sigma=0.01, rng=rng)
+        for k, pose in enumerate(true)
+    ]
+    steps = relative(true[:-1], true[1:]) + np.array([0.0, 0.0, math.radians(turn_bias_deg)])
+    odometry = [relative(true[0], true[0])]
+    for step in steps:
+        odometry.append(compose(odometry[-1], step))
+    n = len(true)
+    result = OdometryResult(
+        indices=np.arange(n),
+        times=0.1 * np.arange(n),
+        poses=np.array(odometry),
+        usable=np.ones(n, bool),
+        keyframe=np.ones(n, bool),
+        revisited=np.zeros(n, bool),
+        results=(None,) * n,
+        reasons=collections.Counter(),
+    )
+    return scans, result, relative(true[0], true)
+
+
+def _worst(poses, truth):
+    return float(np.hypot(*(poses[:, :2] - truth[:, :2]).T).max())
+
+
+def test_a_drifted_out_and_back_run_is_pulled_back_onto_the_truth():
+    out = [(3.5, 3.0), (3.5, 11.5), (17.5, 11.5), (17.5, 3.0)]
+    scans, odometry, truth = _drifted_run(out + out[::-1][1:], turn_bias_deg=0.1, seed=4)
+    result = close_loops(scans, odometry)
+    before, after = _worst(odometry.poses, truth), _worst(result.poses, truth)
+    assert before > 3.0
+    assert after < 0.15
+    assert result.n_loops >= 20
+    assert result.graph is not None and result.graph.converged
+    # every kept loop joins nodes at least min_travel of path apart, the older one first
+    assert np.all(result.loops[:, 0] < result.loops[:, 1])
+    assert len(result.nodes) < len(scans)
+
+
+def test_a_run_that_never_comes_back_is_left_as_it_is():
+    scans, odometry, _ = _drifted_run([(3.5, 3.0), (3.5, 11.5), (17.5, 11.5)], 0.1, seed=5)
+    result = close_loops(scans, odometry)
+    assert result.graph is None and len(result.loops) == 0
+    np.testing.assert_array_equal(result.poses, odometry.poses)
+
+
+def test_the_descriptor_ignores_the_pose_and_changes_with_the_place():
+    scene = builtin_scene("ant")
+    here = simulate_scan(scene, SENSOR, (3.5, 5.0, 0.0), noise_sigma=0.0)
+    turned = simulate_scan(scene, SENSOR, (3.5, 5.0, 2.0), noise_sigma=0.0)
+    elsewhere = simulate_scan(scene, SENSOR, (17.0, 12.0, 0.0), noise_sigma=0.0)
+    d_here, d_turned, d_else = (range_descriptor(s) for s in (here, turned, elsewhere))
+    assert d_here.sum() == pytest.approx(1.0)
+    assert np.abs(d_here - d_turned).sum() < 0.1
+    assert np.abs(d_here - d_else).sum() > 0.5
+    empty = here.with_ranges(np.full(len(here), np.nan))
+    np.testing.assert_array_equal(range_descriptor(empty), 0.0)
+
+
+def test_odometry_from_another_sequence_is_refused():
+    scans, odometry, _ = _drifted_run([(3.5, 3.0), (3.5, 6.0)], 0.0, seed=6)
+    with pytest.raises(ValueError, match="scan indices"):
+        close_loops(scans[:5], odometry)
+
+
+@pytest.mark.parametrize(
+    "setting",
+    [
+        dict(candidates=0),
+        dict(min_partners=-1),
+        dict(search_radius=0.0),
+        dict(radius_growth=-0.1),
+        dict(min_quality=1.5),
+        dict(robust_scales=()),
+        dict(loop_sigma=float("nan")),
+    ],
+)
+def test_bad_settings_are_refused(setting):
+    with pytest.raises(ValueError):
+        LoopClosureConfig(**setting)
