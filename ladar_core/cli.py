@@ -6,7 +6,7 @@
                    [--noise SIGMA_M] [--rate HZ] [--mode 2d|3d] [--seed N] -o OUT.clf
                    [--truth OUT.tum]
     ladar odometry IN.clf[.bz2]|IN.bag|BAGDIR -o OUT.tum [--method NAME] [--rate HZ]
-                   [--filter N] [--fov-deg DEG] [--scan-period S] [--topic TOPIC]
+                   [--filter N] [--loops] [--fov-deg DEG] [--scan-period S] [--topic TOPIC]
     ladar evaluate EST.tum (--relations FILE | --truth FILE.tum) [--max-dt S] [--json]
 
 Errors (a missing or malformed file, a bad argument) print one line naming the problem to
@@ -37,6 +37,7 @@ from .io import (
 )
 from .io.rosbag import read_rosbag_scans
 from .io.tum import quaternions_from_euler
+from .loops import close_loops
 from .matchers import MATCHERS, make_matcher
 from .metrics import read_relations, relation_closures, relation_errors, run_errors
 from .odometry import REVISIT_MODES, OdometryConfig, run_odometry
@@ -220,6 +221,11 @@ def _cmd_odometry(args) -> int:
             scans, matcher, config, progress=lambda done: bar.update(done - bar.n)
         )
     elapsed = time.perf_counter() - started
+    closure = None
+    if args.loops:
+        with tqdm(unit="node", file=sys.stderr, desc="loops", mininterval=0.5, leave=False) as bar:
+            closure = close_loops(scans, result, progress=lambda node: bar.update(node + 1 - bar.n))
+        result = dataclasses.replace(result, poses=closure.poses)
     poses = result.poses_at_all_scans(len(scans))
     write_tum(args.output, scans.times, poses)
     reasons = ", ".join(f"{n} x {why}" for why, n in result.reasons.most_common(3))
@@ -230,6 +236,12 @@ def _cmd_odometry(args) -> int:
         f"{result.n_degenerate} degenerate, {int(result.revisited.sum())} revisits; "
         f"wrote {args.output}"
     )
+    if closure is not None:
+        _say(
+            f"loops: {closure.tried} matches tried between {len(closure.nodes)} nodes, "
+            f"{closure.hypotheses} loop hypotheses, {len(closure.loops)} consistent, "
+            f"{closure.n_loops} kept by the pose graph"
+        )
     return 0
 
 
@@ -434,6 +446,12 @@ def _parser() -> argparse.ArgumentParser:
         help="take stored keyframes up again when the scanner comes back near them: with "
         "full-circle scans only (default), always, or never (the thesis method holds no "
         "keyframes and never revisits)",
+    )
+    odo.add_argument(
+        "--loops",
+        action="store_true",
+        help="after the odometry, find the places seen again (by range histograms and "
+        "whole-circle histogram matches) and correct the run with a pose graph",
     )
     odo.add_argument(
         "--fov-deg",

@@ -242,6 +242,27 @@ def test_odometry_writes_one_pose_per_scan_starting_at_identity(tmp_path):
     assert bad.returncode == 2 and "--revisit" in bad.stderr
 
 
+def test_odometry_with_loops_reports_them_and_keeps_one_pose_per_scan(tmp_path):
+    log = tmp_path / "sim.clf"
+    args = ("--scene", "ant", "--trajectory", "ant-loop", "--noise", "0.01", "--rate", "5")
+    assert _simulate(*args, "-o", log, "--truth", tmp_path / "truth.tum") == 0
+    out = tmp_path / "est.tum"
+    result = _ladar("odometry", log, "-o", out, "--loops")
+    assert result.returncode == 0, result.stderr
+    found = re.search(
+        r"loops: (\d+) matches tried between (\d+) nodes, (\d+) loop hypotheses, "
+        r"(\d+) consistent, (\d+) kept by the pose graph",
+        result.stderr,
+    )
+    assert found, result.stderr
+    tried, nodes, hypotheses, consistent, kept = map(int, found.groups())
+    assert tried > 0 and nodes > 10 and kept <= consistent <= hypotheses <= tried
+    est, truth = read_tum(out), read_tum(tmp_path / "truth.tum")
+    assert len(est) == len(truth)
+    true_rel = relative(truth.poses_2d()[0], truth.poses_2d())
+    assert np.hypot(*(est.poses_2d()[:, :2] - true_rel[:, :2]).T).max() < 0.1
+
+
 def test_odometry_skips_bad_lines_and_says_so(tmp_path):
     log = _lms_log(tmp_path)
     lines = log.read_text().splitlines()
