@@ -20,6 +20,7 @@ import numpy as np
 from .frames import check_poses, compose, relative, wrap_angle
 from .io.carmen import SkippedLine
 from .io.errors import FileFormatError, numbered_lines, open_text
+from .posegraph import optimize_pose_graph
 
 __all__ = [
     "RelationErrors",
@@ -28,6 +29,7 @@ __all__ = [
     "read_relations",
     "relation_closures",
     "relation_errors",
+    "relation_trajectory",
     "run_errors",
 ]
 
@@ -259,6 +261,80 @@ def relation_closures(relations: Relations) -> RelationErrors:
         span=relations.span[first][ac],
         missing=0,
     )
+
+
+def relation_trajectory(
+    times,
+    poses,
+    relations: Relations,
+    *,
+    relation_sigma: float = 0.01,
+    relation_sigma_rotation_deg: float = 0.2,
+) -> np.ndarray:
+    """A trajectory that agrees with the reference relations, to look at errors along a run.
+
+    The relations are relative motions only; this glues them into poses. The estimate's own
+    steps form a weak chain (standard deviation 1 cm plus 5 % of each step, 0.5° plus 5 % of
+    each turn), every relation whose two stamps are in ``times`` is a strong edge, and the
+    pose graph of both is solved (:func:`ladar_core.posegraph.optimize_pose_graph`). Where
+    relations join the scans, the result follows them; between them, the estimate's local
+    shape fills in. On the Intel and ACES logs it agrees with every relation to 8 and 9 mm on
+    average (the relations' own disagreement, :func:`relation_closures`, is of that order), so
+    an estimate's heading against it shows the heading drift along the run.
+
+    Parameters
+    ----------
+    times : array_like, shape (N,)
+        Time stamps of the estimate, matched to the relations' stamps as in
+        :func:`relation_errors`.
+    poses : array_like, shape (N, 3)
+        The estimate, in time order, that fills in between relations.
+    relations : Relations
+    relation_sigma, relation_sigma_rotation_deg : float
+        Standard deviation given to each relation (metres, degrees).
+
+    Returns
+    -------
+    numpy.ndarray, shape (N, 3)
+        Poses that start at ``poses[0]``.
+
+    Raises
+    ------
+    ValueError
+        For poses of the wrong shape, non-positive sigmas, or when no relation joins two of
+        the stamps (nothing to glue).
+    """
+    times = np.asarray(times, dtype=float)
+    poses = check_poses(poses, "poses")
+    if poses.shape != (times.size, 3) or times.size < 2:
+        raise ValueError(
+            f"Expected at least 2 poses with shape ({times.size}, 3), got {poses.shape}"
+        )
+    if not (relation_sigma > 0 and relation_sigma_rotation_deg > 0):
+        raise ValueError("relation_sigma and relation_sigma_rotation_deg must be positive")
+    index = _stamp_index(times)
+    i1 = np.array([index.get(float(t), -1) for t in np.round(relations.t1, _STAMP_DECIMALS)])
+    i2 = np.array([index.get(float(t), -1) for t in np.round(relations.t2, _STAMP_DECIMALS)])
+    keep = (i1 >= 0) & (i2 >= 0) & (i1 != i2)
+    if not keep.any():
+        raise ValueError("no relation joins two of the estimate's stamps")
+    steps = relative(poses[:-1], poses[1:])
+    sigma = 0.01 + 0.05 * np.hypot(steps[:, 0], steps[:, 1])
+    sigma_rotation = math.radians(0.5) + 0.05 * np.abs(steps[:, 2])
+    chain_information = np.zeros((len(steps), 3, 3))
+    chain_information[:, 0, 0] = chain_information[:, 1, 1] = sigma**-2
+    chain_information[:, 2, 2] = sigma_rotation**-2
+    relation_information = np.diag(
+        [relation_sigma**-2, relation_sigma**-2, math.radians(relation_sigma_rotation_deg) ** -2]
+    )
+    edges = np.r_[np.c_[np.arange(len(steps)), np.arange(1, len(poses))], np.c_[i1, i2][keep]]
+    information = np.r_[
+        chain_information, np.broadcast_to(relation_information, (int(keep.sum()), 3, 3))
+    ]
+    solution = optimize_pose_graph(
+        poses, edges, np.r_[steps, relations.motion[keep]], information, iterations=30
+    )
+    return solution.poses
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

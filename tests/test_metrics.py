@@ -12,7 +12,13 @@ import pytest
 
 from ladar_core.frames import compose, relative
 from ladar_core.io import FileFormatError, write_tum
-from ladar_core.metrics import read_relations, relation_closures, relation_errors, run_errors
+from ladar_core.metrics import (
+    read_relations,
+    relation_closures,
+    relation_errors,
+    relation_trajectory,
+    run_errors,
+)
 
 
 def _write_relations(path, rows):
@@ -83,6 +89,32 @@ def test_relation_closures_measure_how_far_the_reference_disagrees_with_itself(t
     assert len(none) == 1 and none.translation[0] == pytest.approx(0.0, abs=1e-6)
     lone = relation_closures(read_relations(_write_relations(tmp_path / "l.relations", rows[:1])))
     assert len(lone) == 0 and lone.summary()["relations"] == 0
+
+
+def test_relation_trajectory_glues_the_relations_into_the_true_poses(tmp_path):
+    rng = np.random.default_rng(7)
+    n = 60
+    times = 10.0 + np.arange(n)
+    truth = np.zeros((n, 3))
+    for k in range(1, n):
+        truth[k] = compose(truth[k - 1], [0.3, 0.0, 0.1])  # a circle of about 3 m radius
+    noise = rng.normal(scale=0.005, size=(n - 1, 3)) + np.array([0.0, 0.0, 0.005])
+    steps = relative(truth[:-1], truth[1:]) + noise
+    drifted = [truth[0]]
+    for step in steps:
+        drifted.append(compose(drifted[-1], step))
+    drifted = np.array(drifted)
+    pairs = [(k, k + 1) for k in range(n - 1) if k not in (25, 45)] + [(0, 59), (10, 40), (55, 20)]
+    rows = [_relation_row(times[i], times[j], relative(truth[i], truth[j])) for i, j in pairs]
+    relations = read_relations(_write_relations(tmp_path / "r.relations", rows))
+    glued = relation_trajectory(times, drifted, relations)
+    assert np.abs(drifted - truth)[:, :2].max() > 0.2
+    assert np.abs(glued - truth)[:, :2].max() < 0.03
+    assert relation_errors(times, glued, relations).summary()["translation_mean_m"] < 0.005
+    with pytest.raises(ValueError, match="no relation joins"):
+        relation_trajectory(times + 100.0, drifted, relations)
+    with pytest.raises(ValueError, match="shape"):
+        relation_trajectory(times, drifted[:-1], relations)
 
 
 def test_the_metric_reproduces_the_published_wheel_odometry_numbers(intel_log, aces_log):
