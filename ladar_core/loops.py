@@ -2,7 +2,7 @@
 
 Scan-to-scan odometry keeps a small error per step, and on a long run it adds up: on the Intel
 log the heading drifts by tens of degrees, so a place seen again is metres from where the
-odometry puts it. :func:`close_loops` corrects a finished odometry run (offline) in five steps:
+odometry puts it. :func:`close_loops` corrects a finished odometry run (offline):
 
 1. *Nodes.* A scan becomes a node when the odometry has moved ``node_translation`` or turned
    ``node_rotation_deg`` since the last node.
@@ -21,13 +21,20 @@ odometry puts it. :func:`close_loops` corrects a finished odometry run (offline)
    (:mod:`ladar_core.posegraph`); loops are robust edges, and the graph is solved with a
    falling robust scale, so that loops the rest of the graph does not support lose their
    weight. Every scan's pose follows its node.
+6. *Another round.* The search runs again around the corrected poses, with bounds that grow
+   five times slower (the corrected poses have drifted less), matching only node pairs not
+   tried before; the new hypotheses join the old ones and the graph is solved again. Loops
+   that were out of reach, or not among the nearest descriptors in a wide search, are found
+   then.
 
-The short-span accuracy stays the odometry's; what changes is the error over long spans.
+What changes is the error over long spans. The short-span error stays close to the odometry's
+but grows a little: each loop holds its node with its own match error.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import numbers
 from collections.abc import Callable, Sequence
@@ -64,6 +71,16 @@ class LoopClosureConfig:
         path`` degrees at most.
     min_quality : float
         Least inlier share of a loop match.
+    loop_window : float
+        Period, metres, of the loop matcher's distance histograms: it searches translations
+        within half of it either way, and a true offset longer than that is folded back into
+        it (the histogram matcher's ``window``).
+    rounds : int
+        Searches for loops. After the first, the graph is solved and the next search looks
+        around the corrected poses, with the growth of both bounds scaled by
+        ``later_round_growth``; node pairs are matched once.
+    later_round_growth : float
+        That scale (the corrected poses have drifted less than the odometry).
     consistency_window : int
         Two hypotheses check each other when both of their nodes are this many nodes apart at
         most.
@@ -95,6 +112,9 @@ class LoopClosureConfig:
     turn_bound_deg: float = 10.0
     turn_growth_deg: float = 0.3
     min_quality: float = 0.7
+    loop_window: float = 4.0
+    rounds: int = 2
+    later_round_growth: float = 0.2
     consistency_window: int = 10
     min_partners: int = 1
     odometry_sigma: float = 0.01
@@ -109,7 +129,7 @@ class LoopClosureConfig:
     descriptor_max_range: float = 10.0
 
     def __post_init__(self):
-        for name in ("candidates", "consistency_window", "descriptor_bins"):
+        for name in ("candidates", "rounds", "consistency_window", "descriptor_bins"):
             value = getattr(self, name)
             if not isinstance(value, numbers.Integral) or value < 1:
                 raise ValueError(f"{name} must be an integer of at least 1, got {value!r}")
@@ -126,6 +146,7 @@ class LoopClosureConfig:
             "odometry_sigma_rotation_deg",
             "loop_sigma",
             "loop_sigma_rotation_deg",
+            "loop_window",
             "descriptor_max_range",
         )
         non_negative = (
@@ -135,6 +156,7 @@ class LoopClosureConfig:
             "odometry_sigma_per_metre",
             "odometry_sigma_rotation_per_metre_deg",
             "odometry_sigma_rotation_per_turn",
+            "later_round_growth",
         )
         for name in positive:
             value = getattr(self, name)
@@ -221,42 +243,56 @@ def _pick_nodes(poses: np.ndarray, translation: float, rotation: float) -> np.nd
     return np.asarray(nodes, dtype=np.int64)
 
 
-def _loop_matcher() -> Matcher:
+def _loop_matcher(window: float) -> Matcher:
     return make_matcher(
-        "histogram", min_inlier_share=0.5, max_translation=2.0, max_rotation_deg=180.0
+        "histogram",
+        window=window,
+        max_translation=window / 2,
+        min_inlier_share=0.5,
+        max_rotation_deg=180.0,
     )
 
 
-def _hypotheses(scans, node_poses, path, descriptors, matcher, cfg, progress):
-    """Loop matches that pass the quality and turn checks: rows (i, j, x, y, psi, quality)."""
+def _hypotheses(scans, search_poses, path, descriptors, matcher, cfg, growth, tried, progress):
+    """Loop matches that pass the quality and turn checks: rows (i, j, x, y, psi, quality).
+
+    Candidates are looked for around ``search_poses`` with the radius and turn bounds of
+    ``cfg`` whose growth per metre of path is scaled by ``growth``; node pairs in ``tried`` (a
+    set, updated) are not matched again.
+    """
     found = []
-    tried = 0
-    whole_turn = MotionPrior(pose=np.zeros(3), rotation_window=math.pi, translation_window=2.0)
-    for j in range(len(node_poses)):
+    whole_turn = MotionPrior(
+        pose=np.zeros(3), rotation_window=math.pi, translation_window=cfg.loop_window / 2
+    )
+    for j in range(len(search_poses)):
         if progress is not None:
             progress(j)
         older = np.flatnonzero(path[j] - path[:j] >= cfg.min_travel)
         if not older.size:
             continue
         travelled = path[j] - path[older]
-        offset = np.hypot(*(node_poses[older, :2] - node_poses[j, :2]).T)
-        near = offset <= cfg.search_radius + cfg.radius_growth * travelled
+        offset = np.hypot(*(search_poses[older, :2] - search_poses[j, :2]).T)
+        near = offset <= cfg.search_radius + growth * cfg.radius_growth * travelled
         older, travelled = older[near], travelled[near]
         if not older.size:
             continue
         likeness = np.abs(descriptors[older] - descriptors[j]).sum(axis=1)
         order = np.argsort(likeness, kind="stable")[: cfg.candidates]
-        turn_bounds = np.radians(cfg.turn_bound_deg + cfg.turn_growth_deg * travelled[order])
+        turn_bounds = np.radians(
+            cfg.turn_bound_deg + growth * cfg.turn_growth_deg * travelled[order]
+        )
         for i, turn_bound in zip(older[order], turn_bounds, strict=True):
-            tried += 1
+            if (i, j) in tried:
+                continue
+            tried.add((i, j))
             result = matcher.match(scans[i], scans[j], whole_turn)
             if not result.usable or result.degenerate or result.quality < cfg.min_quality:
                 continue
-            odometry_turn = relative(node_poses[i], node_poses[j])[2]
-            if abs(wrap_angle(result.pose[2] - odometry_turn)) > turn_bound:
+            expected_turn = relative(search_poses[i], search_poses[j])[2]
+            if abs(wrap_angle(result.pose[2] - expected_turn)) > turn_bound:
                 continue
             found.append((i, j, *result.pose, result.quality))
-    return np.asarray(found, dtype=float).reshape(-1, 6), tried
+    return np.asarray(found, dtype=float).reshape(-1, 6)
 
 
 def _consistent(hypotheses, node_poses, path, cfg) -> np.ndarray:
@@ -303,6 +339,32 @@ def _odometry_information(steps, cfg) -> np.ndarray:
     return information
 
 
+def _count_on(progress, done, node):
+    progress(done + node)
+
+
+def _solve(node_poses, steps, loops, cfg) -> GraphSolution:
+    """The pose graph of the odometry steps and the loops (rows i, j, x, y, psi, ...), solved
+    from the odometry with the falling robust scales."""
+    loop_information = np.diag(
+        [cfg.loop_sigma**-2, cfg.loop_sigma**-2, math.radians(cfg.loop_sigma_rotation_deg) ** -2]
+    )
+    chain = np.c_[np.arange(len(node_poses) - 1), np.arange(1, len(node_poses))]
+    edges = np.r_[chain, loops[:, :2].astype(np.int64)]
+    measurements = np.r_[steps, loops[:, 2:5]]
+    information = np.r_[
+        _odometry_information(steps, cfg), np.broadcast_to(loop_information, (len(loops), 3, 3))
+    ]
+    robust = np.r_[np.zeros(len(steps), bool), np.ones(len(loops), bool)]
+    estimate = node_poses
+    for scale in cfg.robust_scales:
+        graph = optimize_pose_graph(
+            estimate, edges, measurements, information, robust=robust, robust_scale=float(scale)
+        )
+        estimate = graph.poses
+    return graph
+
+
 def close_loops(
     scans: Sequence[Scan],
     odometry: OdometryResult,
@@ -325,7 +387,7 @@ def close_loops(
         rotation window and a 50 % least inlier share (the odometry's own matcher works with a
         prior and would miss loops after drift).
     progress : callable, optional
-        Called with each node's number as the search reaches it.
+        Called with a count that grows by one per node searched, over all rounds.
 
     Returns
     -------
@@ -352,52 +414,47 @@ def close_loops(
     descriptors = np.array(
         [range_descriptor(s, cfg.descriptor_bins, cfg.descriptor_max_range) for s in node_scans]
     ).reshape(len(nodes), cfg.descriptor_bins)
-    hypotheses, tried = _hypotheses(
-        node_scans, node_poses, path, descriptors, matcher or _loop_matcher(), cfg, progress
-    )
-    kept = (
-        hypotheses[_consistent(hypotheses, node_poses, path, cfg)]
-        if len(hypotheses)
-        else hypotheses
-    )
-    loops = kept[:, :2].astype(np.int64)
-    motions = kept[:, 2:5]
-    if not len(kept):
+    matcher = matcher or _loop_matcher(cfg.loop_window)
+    tried: set = set()
+    hypotheses = np.zeros((0, 6))
+    estimate, graph = node_poses, None
+    for round_number in range(cfg.rounds):
+        if round_number and graph is None:
+            break
+        growth = 1.0 if round_number == 0 else cfg.later_round_growth
+        done = round_number * len(nodes)
+        step_done = None if progress is None else functools.partial(_count_on, progress, done)
+        found = _hypotheses(
+            node_scans, estimate, path, descriptors, matcher, cfg, growth, tried, step_done
+        )
+        if round_number and not len(found):
+            break
+        hypotheses = np.r_[hypotheses, found]
+        kept = hypotheses[_consistent(hypotheses, node_poses, path, cfg)]
+        if not len(kept):
+            continue
+        graph = _solve(node_poses, steps, kept, cfg)
+        estimate = graph.poses
+    if graph is None:
         return LoopClosureResult(
             poses=poses.copy(),
             nodes=nodes,
-            loops=loops,
-            loop_motions=motions,
+            loops=np.zeros((0, 2), dtype=np.int64),
+            loop_motions=np.zeros((0, 3)),
             loop_weights=np.zeros(0),
-            tried=tried,
+            tried=len(tried),
             hypotheses=len(hypotheses),
             graph=None,
         )
-    loop_information = np.diag(
-        [cfg.loop_sigma**-2, cfg.loop_sigma**-2, math.radians(cfg.loop_sigma_rotation_deg) ** -2]
-    )
-    chain = np.c_[np.arange(len(nodes) - 1), np.arange(1, len(nodes))]
-    edges = np.r_[chain, loops]
-    measurements = np.r_[steps, motions]
-    information = np.r_[
-        _odometry_information(steps, cfg), np.broadcast_to(loop_information, (len(loops), 3, 3))
-    ]
-    robust = np.r_[np.zeros(len(steps), bool), np.ones(len(loops), bool)]
-    estimate = node_poses
-    for scale in cfg.robust_scales:
-        graph = optimize_pose_graph(
-            estimate, edges, measurements, information, robust=robust, robust_scale=float(scale)
-        )
-        estimate = graph.poses
     owner = np.searchsorted(nodes, np.arange(len(poses)), side="right") - 1
     corrected = compose(estimate[owner], relative(node_poses[owner], poses))
     return LoopClosureResult(
         poses=corrected,
         nodes=nodes,
-        loops=loops,
-        loop_motions=motions,
+        loops=kept[:, :2].astype(np.int64),
+        loop_motions=kept[:, 2:5],
         loop_weights=graph.weights[len(steps) :],
-        tried=tried,
+        tried=len(tried),
         hypotheses=len(hypotheses),
         graph=graph,
     )
