@@ -62,8 +62,15 @@ import pandas as pd
 from ladar_core import datasets
 from ladar_core.frames import compose, relative
 from ladar_core.io import read_carmen
+from ladar_core.loops import LoopClosureConfig, close_loops
 from ladar_core.matchers import MATCHERS, make_matcher
-from ladar_core.metrics import Relations, read_relations, relation_closures, relation_errors
+from ladar_core.metrics import (
+    Relations,
+    read_relations,
+    relation_closures,
+    relation_errors,
+    relation_trajectory,
+)
 from ladar_core.odometry import OdometryConfig, run_odometry
 from ladar_core.plotting import use_book_style
 from ladar_core.results import reproduction_row, write_results
@@ -563,7 +570,8 @@ span_table
 # relations must keep its drift over those loops to decimetres; the data README does not say how
 # that matcher was run (the paper's point was to compare SLAM systems, which close loops), and for
 # an odometry without loop closure the comparison with that row is the hard one by construction.
-# The relations up to 10 s are the fair test of the matching itself.
+# The relations up to 10 s are the fair test of the matching itself; the section "Closing the
+# loops" below makes the comparison on all relations with the loops closed.
 
 # %% [markdown]
 # ## How exact are the relations themselves?
@@ -773,7 +781,7 @@ plt.show()
 # Look at the walls: where they are drawn once, sharp, the odometry held; where they are drawn
 # twice, slightly turned or shifted, the robot came back after drift had set in — the long
 # relations of the previous section, seen in the map. Laser odometry gives locally sharp maps;
-# only loop closure (SLAM) would make them globally consistent.
+# closing the loops (the section "Closing the loops" below) makes them globally consistent.
 #
 # ## The trajectories
 
@@ -799,6 +807,269 @@ plt.show()
 # All paths start at the identity. Look at where they part: a heading error bends a path for
 # good (compare the rotational columns of the error table), a run of failed or degenerate
 # matches shifts it at one place, and a step-length ratio below 1 shrinks it.
+
+# %% [markdown]
+# ## Closing the loops
+#
+# Why do the laser rows score metres on all relations when each step is right to 2 cm? The
+# relations are relative motions only, but they can be glued into a trajectory: the default
+# matcher's steps form a weak chain, every relation among the scans used is a strong edge, and
+# the pose graph of both is solved (`metrics.relation_trajectory`). Against that glued reference
+# the heading of each estimate can be followed along the whole run:
+
+# %%
+# The thesis-exact matcher's turns by whole multiples of 90° and the wheel odometry's steady
+# turn (hundreds of degrees) would hide the others: their largest drifts are printed below.
+DRAWN = [key for key in CONFIGS if key != "thesis"]
+glued, results["glued_reference"] = {}, {}
+fig, axes = plt.subplots(1, 2, figsize=(13, 4.2))
+for ax, name in zip(axes, LOGS, strict=True):
+    base = runs[name][DEFAULT]["result"]
+    glued[name] = relation_trajectory(base.times, base.poses, relations[name])
+    agreement = relation_errors(base.times, glued[name], relations[name]).summary()
+    results["glued_reference"][name] = agreement
+    minutes = (base.times - base.times[0]) / 60.0
+    reference_heading = np.unwrap(glued[name][:, 2])
+    drift = {}
+    wheel_poses = logs[name].robot_poses[base.indices]
+    for key, label, poses in [
+        *((k, lab, runs[name][k]["result"].poses) for k, (lab, _, _) in CONFIGS.items()),
+        ("wheel", "the log's wheel odometry", wheel_poses),
+    ]:
+        heading = np.unwrap(poses[:, 2]) - reference_heading
+        heading = np.degrees(heading - heading[0])
+        drift[key] = float(np.abs(heading).max())
+        if key not in DRAWN:
+            continue
+        ax.plot(minutes, heading, linewidth=0.9, label=label)
+    results["glued_reference"][name]["largest_heading_drift_deg"] = drift
+    ax.axhline(0, color="k", linewidth=0.5)
+    ax.set_xlabel("time into the log (min)")
+    ax.set_ylabel("heading minus the glued reference's (deg)")
+    ax.set_title(f"{LOGS[name]}: heading drift along the run")
+    ax.legend(fontsize=7, loc="upper left")
+fig.tight_layout()
+plt.show()
+for name in LOGS:
+    rec = results["glued_reference"][name]
+    largest = ", ".join(
+        f"{'wheel odometry' if key == 'wheel' else key} {value:.0f}°"
+        for key, value in rec["largest_heading_drift_deg"].items()
+    )
+    print(
+        f"{LOGS[name]}: the glued reference agrees with the {rec['relations']} relations to "
+        f"{100 * rec['translation_mean_m']:.1f} cm and {rec['rotation_mean_deg']:.2f}° on "
+        f"average; largest heading drift: {largest}"
+    )
+
+# %% [markdown]
+# Read the curves as the error of each estimate's heading at each moment, relative to its
+# start. On relations up to 10 s the default matcher's turns are a few hundredths of a degree
+# too far on average, and of the same sign: over thousands of matches that adds up to tens of
+# degrees (the printed largest drifts). The wheel odometry turns steadily too far, by hundreds of
+# degrees on Intel; the thesis-exact matcher's heading jumps by whole multiples of 90° where
+# a rectangular room's symmetric histograms fooled it. A heading error of 30° moves the far side
+# of a 30 m building by 15 m, which is what the long relations measure. Better matching alone
+# cannot remove an error that grows with every step; recognising a place seen before can.
+#
+# `ladar_core.loops.close_loops` does that for a finished odometry run (`ladar odometry
+# --loops`). It takes a node every 0.3 m or 10° of the run, and gives each node a descriptor that
+# does not depend on the pose: the histogram of its ranges. For each node it takes the five
+# older nodes with the nearest descriptors among those at least 5 m of path back and within
+# 2 m + 25 % of that path in the odometry. It matches each with the histogram matcher over the
+# whole circle of rotation and its whole ±2 m window of translation, so that the drift does
+# not matter within those bounds. A match is a loop hypothesis when it is usable, not
+# degenerate, has an inlier share of at least 70 %, and its turn differs from the odometry's by
+# no more than 10° + 0.3° per metre of path. It is kept when a hypothesis between nearby nodes
+# agrees with it through the odometry. Odometry steps and kept loops then form a pose graph;
+# loops are robust edges (dynamic covariance scaling) and the graph is solved five times with a
+# falling robust scale, so that loops the rest of the graph does not support lose their weight.
+# Then the search runs a second time, around the corrected poses and with bounds that grow five
+# times slower, on node pairs not tried before, and the graph is solved again with the old and
+# new hypotheses. None of this uses the reference. The runs are forked two at a time, as above.
+
+
+# %%
+def closed_run(name: str, key: str, settings: dict | None = None) -> dict:
+    """Loop closure on the odometry of matcher ``key`` on log ``name``, timed in the worker."""
+    result = runs[name][key]["result"]
+    started = time.perf_counter()
+    closure = close_loops(
+        logs[name].scans[: n_used[name]], result, LoopClosureConfig(**(settings or {}))
+    )
+    return {
+        "poses": closure.poses,
+        "nodes": len(closure.nodes),
+        "tried": closure.tried,
+        "hypotheses": closure.hypotheses,
+        "consistent": len(closure.loops),
+        "trusted": closure.n_loops,
+        "seconds": time.perf_counter() - started,
+    }
+
+
+# One setting at a time around the defaults, on the default matcher's runs.
+SENSITIVITY = {
+    "candidates": (3, 8),
+    "radius_growth": (0.1, 0.5),
+    "turn_growth_deg": (0.15, 0.6),
+    "min_quality": (0.6, 0.8),
+    "min_partners": (0, 2),
+    "rounds": (1, 3),
+    "later_round_growth": (0.1, 0.4),
+}
+loop_pool = concurrent.futures.ProcessPoolExecutor(WORKERS)
+loop_jobs = {
+    (name, key): loop_pool.submit(closed_run, name, key) for name in LOGS for key in CONFIGS
+}
+sensitivity_jobs = {
+    (name, setting, value): loop_pool.submit(closed_run, name, DEFAULT, {setting: value})
+    for name in LOGS
+    for setting, values in SENSITIVITY.items()
+    for value in values
+}
+closed = {name: {key: loop_jobs[name, key].result() for key in CONFIGS} for name in LOGS}
+results["loops"] = {name: {} for name in LOGS}
+loop_rows = []
+for name in LOGS:
+    for key, (label, _, _) in CONFIGS.items():
+        run, before = closed[name][key], results["relations"][name][key]
+        errors[name][f"{key}+loops"] = relation_errors(
+            runs[name][key]["result"].times, run["poses"], relations[name]
+        )
+        rec = {**scores(errors[name][f"{key}+loops"])}
+        rec.update({k: v for k, v in run.items() if k != "poses"})
+        results["loops"][name][key] = rec
+        loop_rows.append(
+            [
+                LOGS[name],
+                label,
+                f"{before['all']['translation_mean_m']:.3f} → "
+                f"{rec['all']['translation_mean_m']:.3f}",
+                f"{before['all']['rotation_mean_deg']:.2f} → {rec['all']['rotation_mean_deg']:.2f}",
+                f"{before['short']['translation_mean_m']:.4f} → "
+                f"{rec['short']['translation_mean_m']:.4f}",
+                f"{before['short']['rotation_mean_deg']:.3f} → "
+                f"{rec['short']['rotation_mean_deg']:.3f}",
+                f"{rec['hypotheses']} / {rec['consistent']} / {rec['trusted']}",
+                f"{rec['seconds']:.1f}",
+            ]
+        )
+    mean, sd = KUMMERLE_SCAN_MATCHING[name]
+    loop_rows.append(
+        [LOGS[name], "Kümmerle et al. 2009: scan matching", f"{mean:.3f} ± {sd:.3f}"] + ["—"] * 5
+    )
+for name in LOGS:
+    limit = KUMMERLE_SCAN_MATCHING[name][0]
+    below = [
+        f"{key} ({rec['all']['translation_mean_m']:.3f} m)"
+        for key, rec in results["loops"][name].items()
+        if rec["all"]["translation_mean_m"] <= limit
+    ]
+    print(
+        f"{LOGS[name]}: with loops closed, below Kümmerle's scan-matching row ({limit} m): "
+        + (", ".join(below) if below else "none")
+    )
+loop_table = pd.DataFrame(
+    loop_rows,
+    columns=[
+        "log",
+        "odometry",
+        "all: translation (m), without → with loops",
+        "all: rotation (deg)",
+        f"≤ {SHORT_SPAN:g} s: translation (m)",
+        f"≤ {SHORT_SPAN:g} s: rotation (deg)",
+        "loops: hypotheses / consistent / trusted",
+        "loop closure (s)",
+    ],
+).set_index(["log", "odometry"])
+loop_table
+
+# %% [markdown]
+# Compare the two numbers in each cell (the printed lines say which estimates end below
+# Kümmerle's row). In the full run, closing the loops takes every laser odometry on Intel from
+# metres on all relations to decimetres or centimetres: the improved histogram matcher's and
+# ICP's below the scan-matching row. On ACES the improved histogram matcher's run gets there
+# as well, and ICP's comes close; Open3D's ICP differs a little from one run to the next, and
+# what the loop search finds after its drift differs with it (0.11 to 0.21 m in the runs made
+# while writing this chapter). ACES's long corridors look alike for tens of metres, and its
+# largest loop closes only after about 280 m of path. By then the default matcher's odometry
+# puts the two ends 59 m apart and turned by 66°: within the default bounds (72 m and 94°), but
+# with most of the building's nodes inside them too. The line-feature run's hypotheses mostly
+# fail the consistency check, and the thesis-exact run's 90° jumps leave almost none that
+# agrees with its odometry; on ACES its error even grows a little.
+#
+# The short-span errors stay near the odometry's (within about a millimetre for the improved
+# histogram matcher), but most rise a little. Each loop holds its node with a match error of a
+# centimetre or two, and hundreds of loops jitter neighbouring nodes against each other. On
+# Intel this takes the default matcher's short-span error from just under the 2 cm goal to just
+# over it; the goals table below lists both estimates. The seconds are those of the loop
+# closure alone (both rounds), in a worker beside another.
+#
+# How much do these numbers depend on the settings? Each row below changes one of them, the
+# rest at their defaults, on the default matcher's runs:
+
+# %%
+sensitivity_rows = {}
+results["loop_sensitivity"] = {name: {} for name in LOGS}
+for (name, setting, value), job in sensitivity_jobs.items():
+    run = job.result()
+    rec = scores(
+        relation_errors(runs[name][DEFAULT]["result"].times, run["poses"], relations[name])
+    )
+    results["loop_sensitivity"][name][f"{setting}={value}"] = {**rec, "trusted": run["trusted"]}
+    default = LoopClosureConfig()
+    row = sensitivity_rows.setdefault(
+        (setting, f"{value:g} (default {getattr(default, setting):g})"), {}
+    )
+    row[f"{LOGS[name]}: all (m)"] = f"{rec['all']['translation_mean_m']:.3f}"
+    row[f"{LOGS[name]}: ≤ {SHORT_SPAN:g} s (m)"] = f"{rec['short']['translation_mean_m']:.4f}"
+    row[f"{LOGS[name]}: trusted loops"] = run["trusted"]
+loop_pool.shutdown()
+pd.DataFrame(sensitivity_rows).T
+
+# %% [markdown]
+# Most settings move the full metric by a few centimetres, and several do better than the
+# defaults on one log or both (more candidates, for one): the defaults were not tuned to these
+# two logs, and they are not the best for them. Two bounds matter more, and for a reason: the
+# search radius and the turn bound must grow at least as fast as the odometry's own drift, or
+# the loops that would correct it are never tried. A turn growth of 0.15° per metre is below
+# Intel's drift (up to about 100° over 500 m of path, 0.2° per metre), and below ACES's at its
+# largest loop (66° after 280 m): both logs keep metres of error. A radius growth of 0.1 leaves
+# ACES's largest loop out of reach, its two ends being 59 m apart after 280 m. The defaults
+# leave margins of 1.2 to 2 over what these logs need. A log whose odometry drifts faster needs
+# wider bounds, and wider bounds let more look-alike places into the hypotheses, which the
+# consistency check and the robust graph then have to reject. The second round, whose bounds
+# grow five times slower, finds what the first one missed once the graph has taken most of
+# the drift out.
+#
+# The maps from the loop-closed poses of the default matcher, drawn as before:
+
+# %%
+fig, axes = plt.subplots(1, 2, figsize=(13, 6.5))
+for ax, name in zip(axes, LOGS, strict=True):
+    result = runs[name][DEFAULT]["result"]
+    poses = closed[name][DEFAULT]["poses"]
+    points = world_points([logs[name].scans[i] for i in result.indices], poses)
+    shown = points[rng.choice(len(points), size=min(MAP_POINTS, len(points)), replace=False)]
+    ax.scatter(*shown.T, s=0.05, color="k", alpha=0.5, rasterized=True)
+    ax.plot(*poses[:, :2].T, color="tab:red", linewidth=0.6, label="path with loops closed")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m), first pose's frame")
+    ax.set_ylabel("y (m)")
+    ax.set_title(f"{LOGS[name]}: map after loop closure")
+    ax.legend(loc="upper right", fontsize=8)
+fig.tight_layout()
+plt.show()
+
+# %% [markdown]
+# The walls that were drawn twice in the maps above are drawn once. Where a long stretch of
+# corridor passes with no loop found along it, the map can still bend (look at the corridors
+# along the edge of the ACES map): the graph spreads the correction over the odometry steps
+# between two loops as evenly as their uncertainties say, not where the error was made. The
+# glued reference agrees with the relations to about a centimetre; the loop-closed estimates
+# miss them by several on average, and by metres on the few relations that end in such a
+# stretch (the standard deviations of the table).
 #
 # ## Throughput
 #
@@ -987,9 +1258,19 @@ differences
 wheel = {name: results["relations"][name]["wheel"]["short"] for name in LOGS}
 
 
+# Every estimate of each log: each matcher's odometry, and the same with its loops closed.
+estimates = {
+    name: {
+        **{key: results["relations"][name][key] for key in CONFIGS},
+        **{f"{key}+loops": results["loops"][name][key] for key in CONFIGS},
+    }
+    for name in LOGS
+}
+
+
 def best_of(name, meets, order):
-    """The matchers of one log that meet a goal, and the one ranked first by ``order``."""
-    recs = {key: results["relations"][name][key] for key in CONFIGS}
+    """The estimates of one log that meet a goal, and the one ranked first by ``order``."""
+    recs = estimates[name]
     best = min(recs, key=lambda key: order(recs[key]))
     return [key for key, rec in recs.items() if meets(rec)], best
 
@@ -1001,7 +1282,7 @@ for name, limit in (("intel", 0.22), ("aces", 0.17)):
         lambda rec, limit=limit: rec["all"]["translation_mean_m"] <= limit,
         lambda rec: rec["all"]["translation_mean_m"],
     )
-    value = results["relations"][name][best]["all"]["translation_mean_m"]
+    value = estimates[name][best]["all"]["translation_mean_m"]
     goal = (f"{name}_all", f"{LOGS[name]}: all relations, translation ≤ {limit} m", value)
     goal_rows.append((*goal, best, f"{value:.3f} m", meeting, not QUICK))
 for name in LOGS:
@@ -1026,7 +1307,7 @@ for name in LOGS:
         ),
     ):
         meeting, best = best_of(name, meets, lambda rec: rec["short"]["translation_mean_m"])
-        short = results["relations"][name][best]["short"]
+        short = estimates[name][best]["short"]
         measured = f"{short['translation_mean_m']:.4f} m, {short['rotation_mean_deg']:.3f}°"
         goal = (f"{name}_{suffix}", f"{LOGS[name]}: {text}", short["translation_mean_m"])
         goal_rows.append((*goal, best, measured, meeting, True))
@@ -1132,6 +1413,14 @@ write_results(RESULTS_DIR, "10_real_data", results)
 # * The maps drawn from the estimated poses are sharp locally and doubled where the robot came
 #   back after drift had set in; the trajectories of the matchers and the wheel odometry part
 #   where one of them drifts or fails.
+# * Glued into a trajectory, the relations show where the full-metric error comes from: the
+#   heading of every odometry drifts by tens of degrees over the run. Closing the loops
+#   (`ladar_core.loops`: places found again by their range histograms, matched over the whole
+#   circle, checked against each other, a robust pose graph, a second round) takes the default
+#   matcher's full relation error from metres to centimetres on both logs, below Kümmerle's
+#   scan-matching row, and keeps its short-span error within about a millimetre of the
+#   odometry's. Two of its bounds must outgrow the odometry's drift; the settings table shows
+#   what happens when they do not.
 # * Rates chosen by time stamps work on bursty, reversing stamps; fewer scans mean longer steps.
 # * The thesis's "about 40 cm after 1 minute" has no exact counterpart here; the relations of
 #   half a minute to five minutes are the nearest, measured on different scanners, buildings and

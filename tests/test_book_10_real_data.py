@@ -233,10 +233,43 @@ def test_goals_are_left_undecided_in_quick_mode_where_they_need_the_whole_logs(r
     for name in LOGS:
         goal = goals[f"{name}_short"]
         assert goal["met"] == bool(goal["matchers_meeting"])
-        assert goal["best"] in _expected_matchers()
-        best = results["relations"][name][goal["best"]]["short"]["translation_mean_m"]
+        estimates = _estimates(results, name)
+        assert goal["best"] in estimates
+        best = estimates[goal["best"]]["short"]["translation_mean_m"]
         assert goal["value"] == pytest.approx(best)
-        assert best == min(
-            results["relations"][name][m]["short"]["translation_mean_m"]
-            for m in _expected_matchers()
-        )
+        assert best == min(rec["short"]["translation_mean_m"] for rec in estimates.values())
+
+
+def _estimates(results, name):
+    """Every estimate the goals choose from: each matcher's odometry, with and without loops."""
+    matchers = _expected_matchers()
+    return {
+        **{m: results["relations"][name][m] for m in matchers},
+        **{f"{m}+loops": results["loops"][name][m] for m in matchers},
+    }
+
+
+@pytest.mark.notebook
+def test_loop_closure_runs_on_every_matcher_and_leaves_a_run_without_loops_alone(results):
+    for name in LOGS:
+        scored = results["logs"][name]["relations_scored"]
+        assert set(results["loops"][name]) == _expected_matchers()
+        for key, rec in results["loops"][name].items():
+            assert rec["all"]["relations"] == scored and rec["all"]["missing"] == 0
+            assert 0 <= rec["trusted"] <= rec["consistent"] <= rec["hypotheses"] <= rec["tried"]
+            assert 1 <= rec["nodes"] <= QUICK_SCANS
+            if rec["consistent"] == 0:
+                odometry = results["relations"][name][key]
+                assert rec["all"]["translation_mean_m"] == odometry["all"]["translation_mean_m"]
+        assert len(results["loop_sensitivity"][name]) == 14
+
+
+@pytest.mark.notebook
+def test_the_glued_reference_agrees_with_the_relations(results):
+    for name in LOGS:
+        glued = results["glued_reference"][name]
+        assert glued["relations"] == results["logs"][name]["relations_scored"]
+        assert glued["translation_mean_m"] < 0.01 and glued["rotation_mean_deg"] < 0.1
+        drift = glued["largest_heading_drift_deg"]
+        assert set(drift) == _expected_matchers() | {"wheel"}
+        assert all(value >= 0 for value in drift.values())

@@ -115,3 +115,31 @@ def test_odometry_from_another_sequence_is_refused():
 def test_bad_settings_are_refused(setting):
     with pytest.raises(ValueError):
         LoopClosureConfig(**setting)
+
+
+@pytest.mark.parametrize(
+    ("log_name", "full_limit"), [("intel", 0.22), ("aces", 0.17)], ids=["intel", "aces"]
+)
+def test_the_whole_real_logs_reach_the_scan_matching_row_with_their_loops_closed(
+    request, log_name, full_limit
+):
+    """Kümmerle's "scan matching" row on all relations (issue 5), odometry alone far above it."""
+    from ladar_core import datasets
+    from ladar_core.matchers import make_matcher
+    from ladar_core.metrics import read_relations, relation_errors
+    from ladar_core.odometry import run_odometry
+
+    log = request.getfixturevalue(f"{log_name}_log")
+    relations = read_relations(datasets.find(f"radish/{log_name}.relations"))
+    odometry = run_odometry(log.scans, make_matcher("histogram"))
+    closure = close_loops(log.scans, odometry)
+    before = relation_errors(odometry.times, odometry.poses, relations)
+    after = relation_errors(odometry.times, closure.poses, relations)
+    assert after.missing == 0
+    assert before.summary()["translation_mean_m"] > 1.0
+    assert after.summary()["translation_mean_m"] < full_limit
+    # the short spans stay the odometry's, within a millimetre
+    short_before = before.within(10.0).summary()["translation_mean_m"]
+    short_after = after.within(10.0).summary()["translation_mean_m"]
+    assert abs(short_after - short_before) < 0.0015
+    assert closure.n_loops > 30
