@@ -396,7 +396,8 @@ def close_loops(
     Raises
     ------
     ValueError
-        When ``odometry`` does not fit ``scans`` (an index outside the sequence).
+        When ``odometry`` does not fit ``scans`` (an index outside the sequence), used no
+        scan, or has poses that are not finite or not one per scan used.
     """
     cfg = config or LoopClosureConfig()
     indices = np.asarray(odometry.indices)
@@ -406,6 +407,13 @@ def close_loops(
             f"but the sequence has {len(scans)} scans"
         )
     poses = np.asarray(odometry.poses, dtype=float)
+    if poses.shape != (indices.size, 3) or not np.isfinite(poses).all():
+        raise ValueError(
+            f"the odometry must hold one finite pose per scan used ({indices.size}), "
+            f"got poses of shape {poses.shape}"
+        )
+    if not indices.size:
+        raise ValueError("the odometry used no scan")
     nodes = _pick_nodes(poses, cfg.node_translation, math.radians(cfg.node_rotation_deg))
     node_poses = poses[nodes]
     steps = relative(node_poses[:-1], node_poses[1:])

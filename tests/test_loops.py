@@ -1,6 +1,7 @@
 """Loop closure: a drifted simulated run pulled back, runs without loops left alone, bad input."""
 
 import collections
+import dataclasses
 import itertools
 import math
 
@@ -94,10 +95,33 @@ def test_the_descriptor_ignores_the_pose_and_changes_with_the_place():
     np.testing.assert_array_equal(range_descriptor(empty), 0.0)
 
 
-def test_odometry_from_another_sequence_is_refused():
+def test_odometry_from_another_sequence_or_with_bad_poses_is_refused():
     scans, odometry, _ = _drifted_run([(3.5, 3.0), (3.5, 6.0)], 0.0, seed=6)
     with pytest.raises(ValueError, match="scan indices"):
         close_loops(scans[:5], odometry)
+    broken = odometry.poses.copy()
+    broken[3, 2] = np.nan
+    with pytest.raises(ValueError, match="finite pose"):
+        close_loops(scans, dataclasses.replace(odometry, poses=broken))
+    with pytest.raises(ValueError, match="one finite pose per scan"):
+        close_loops(scans, dataclasses.replace(odometry, poses=odometry.poses[:-1]))
+
+
+def test_a_single_scan_has_no_loop():
+    scans, odometry, _ = _drifted_run([(3.5, 3.0), (3.5, 3.3)], 0.0, seed=8)
+    one = dataclasses.replace(
+        odometry,
+        indices=odometry.indices[:1],
+        times=odometry.times[:1],
+        poses=odometry.poses[:1],
+        usable=odometry.usable[:1],
+        keyframe=odometry.keyframe[:1],
+        revisited=odometry.revisited[:1],
+        results=odometry.results[:1],
+    )
+    result = close_loops(scans, one)
+    assert result.graph is None and result.tried == 0 and len(result.nodes) == 1
+    np.testing.assert_array_equal(result.poses, one.poses)
 
 
 @pytest.mark.parametrize(
