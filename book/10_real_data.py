@@ -990,9 +990,11 @@ loop_table
 # Kümmerle's row). In the full run, closing the loops takes every laser odometry on Intel from
 # metres on all relations to decimetres or centimetres: the improved histogram matcher's and
 # ICP's below the scan-matching row. On ACES the improved histogram matcher's run gets there
-# as well, and ICP's comes close; Open3D's ICP differs a little from one run to the next, and
-# what the loop search finds after its drift differs with it (0.11 to 0.21 m in the runs made
-# while writing this chapter). ACES's long corridors look alike for tens of metres, and its
+# as well; ICP's does in some runs and not in others. Open3D's ICP differs a little from one
+# run to the next, and whether the loop search finds ACES's largest loop after that run's
+# drift differs with it: from 0.11 m to 2.0 m on all relations in the runs made while writing
+# this chapter (2.0 m when that loop is missed). ACES's long corridors look alike for tens of
+# metres, and its
 # largest loop closes only after about 280 m of path. By then the default matcher's odometry
 # puts the two ends 59 m apart and turned by 66°: within the default bounds (72 m and 94°), but
 # with most of the building's nodes inside them too. The line-feature run's hypotheses mostly
@@ -1038,8 +1040,12 @@ pd.DataFrame(sensitivity_rows).T
 # largest loop (66° after 280 m): both logs keep metres of error. A radius growth of 0.1 leaves
 # ACES's largest loop out of reach, its two ends being 59 m apart after 280 m. The defaults
 # leave margins of 1.2 to 2 over what these logs need. A log whose odometry drifts faster needs
-# wider bounds, and wider bounds let more look-alike places into the hypotheses, which the
-# consistency check and the robust graph then have to reject. The second round, whose bounds
+# wider bounds. Wider bounds have a price, because the five candidates are the nearest
+# descriptors among all the nodes inside the bounds, and a range histogram is a weak signature
+# once there are hundreds of them. In a test while writing this chapter, widening both
+# growths (to 0.5 and 0.6° per metre) found ACES's largest loop in an ICP run that had missed
+# it, and lost it in the default matcher's run (0.59 m on all relations). That is why the
+# defaults stay where they are. The second round, whose bounds
 # grow five times slower, finds what the first one missed once the graph has taken most of
 # the drift out.
 #
