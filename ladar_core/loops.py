@@ -5,7 +5,8 @@ log the heading drifts by tens of degrees, so a place seen again is metres from 
 odometry puts it. :func:`close_loops` corrects a finished odometry run (offline):
 
 1. *Nodes.* A scan becomes a node when the odometry has moved ``node_translation`` or turned
-   ``node_rotation_deg`` since the last node.
+   ``node_rotation_deg`` since the last node. A spinning scanner's node scans are compensated
+   for the motion during the sweep with the odometry's own velocities, as the odometry does.
 2. *Candidates, by appearance.* Each node gets a descriptor that does not depend on the pose:
    the histogram of its ranges. Among the older nodes at least ``min_travel`` metres of path
    back, and within a radius that grows with that path (the odometry's error grows with it),
@@ -41,6 +42,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from .deskew import deskew
 from .frames import compose, inverse, relative, wrap_angle
 from .matchers import make_matcher
 from .matchers.base import Matcher, MotionPrior
@@ -112,7 +114,7 @@ class LoopClosureConfig:
     turn_bound_deg: float = 10.0
     turn_growth_deg: float = 0.3
     min_quality: float = 0.7
-    loop_window: float = 4.0
+    loop_window: float = 8.0
     rounds: int = 2
     later_round_growth: float = 0.2
     consistency_window: int = 10
@@ -418,7 +420,8 @@ def close_loops(
     node_poses = poses[nodes]
     steps = relative(node_poses[:-1], node_poses[1:])
     path = np.r_[0.0, np.cumsum(np.hypot(steps[:, 0], steps[:, 1]))]
-    node_scans = [scans[int(indices[k])] for k in nodes]
+    velocities = odometry.scan_velocities()
+    node_scans = [deskew(scans[int(indices[k])], velocities[k]) for k in nodes]
     descriptors = np.array(
         [range_descriptor(s, cfg.descriptor_bins, cfg.descriptor_max_range) for s in node_scans]
     ).reshape(len(nodes), cfg.descriptor_bins)

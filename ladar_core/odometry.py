@@ -213,6 +213,20 @@ class OdometryResult:
         """Number of usable matches flagged degenerate along an axis."""
         return sum(1 for r in self.results if r is not None and r.usable and r.degenerate)
 
+    def scan_velocities(self) -> np.ndarray:
+        """Each used scan's velocity during its own acquisition, shape (K, 3): the step to the
+        next used scan over the time between them, ``(vx, vy, omega)`` in the scan's frame, m/s
+        and rad/s (the last scan keeps the one before; a step with no time passing counts the
+        typical interval). What :func:`ladar_core.deskew.deskew` needs."""
+        own = np.zeros((self.indices.size, 3))
+        if self.indices.size > 1:
+            dts = np.diff(self.times)
+            typical = float(np.median(dts[dts > 0])) if np.any(dts > 0) else 1.0
+            dts = np.where(dts > 0, dts, typical)
+            own[:-1] = relative(self.poses[:-1], self.poses[1:]) / dts[:, None]
+            own[-1] = own[-2]
+        return own
+
     def poses_at_all_scans(self, n_scans: int) -> np.ndarray:
         """A pose for every scan of the input sequence, shape (n_scans, 3).
 
@@ -322,7 +336,7 @@ def run_odometry(
         revisit = last and config.keyframes and _revisits(config.revisit, scans[indices[0]])
         report = progress if n == 0 else None
         result = _single_pass(scans, indices, times, matcher, config, velocity, report, revisit)
-        velocity = None if last else _own_velocities(result)
+        velocity = None if last else result.scan_velocities()
     return result
 
 
@@ -348,19 +362,6 @@ class _Levelled:
 def _revisits(mode: str, scan: Scan) -> bool:
     """Whether the ``revisit`` mode revisits keyframes of scans like ``scan``."""
     return mode == "always" or (mode == "full-turn" and scan.is_full_turn)
-
-
-def _own_velocities(result: OdometryResult) -> np.ndarray:
-    """Each used scan's velocity during its own acquisition: the step to the next used scan over
-    the time between them (the last scan keeps the one before), shape (K, 3)."""
-    own = np.zeros((result.indices.size, 3))
-    if result.indices.size > 1:
-        dts = np.diff(result.times)
-        typical = float(np.median(dts[dts > 0])) if np.any(dts > 0) else 1.0
-        dts = np.where(dts > 0, dts, typical)
-        own[:-1] = relative(result.poses[:-1], result.poses[1:]) / dts[:, None]
-        own[-1] = own[-2]
-    return own
 
 
 def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress, revisits):

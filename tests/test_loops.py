@@ -35,8 +35,12 @@ def _drifted_run(corners, turn_bias_deg, seed):
     rng = np.random.default_rng(seed)
     scene = builtin_scene("ant")
     true = _path(corners)
+    # Each scan is taken standing still, in an instant: nothing for the deskewing to undo.
     scans = [
-        simulate_scan(scene, SENSOR, pose, time=0.1 * k, noise_sigma=0.01, rng=rng)
+        dataclasses.replace(
+            simulate_scan(scene, SENSOR, pose, time=0.1 * k, noise_sigma=0.01, rng=rng),
+            scan_period=0.0,
+        )
         for k, pose in enumerate(true)
     ]
     steps = relative(true[:-1], true[1:]) + np.array([0.0, 0.0, math.radians(turn_bias_deg)])
@@ -167,3 +171,32 @@ def test_the_whole_real_logs_reach_the_scan_matching_row_with_their_loops_closed
     short_after = after.within(10.0).summary()["translation_mean_m"]
     assert abs(short_after - short_before) < 0.0015
     assert closure.n_loops > 30
+
+
+def test_a_simulated_loop_of_a_spinning_scanner_is_closed_on_deskewed_scans():
+    """The ANT room's loop at 10 Hz with in-scan motion: the odometry compensates the sweep,
+    and so must the loop matches, or their bias pulls the graph off."""
+    from ladar_core.matchers import make_matcher
+    from ladar_core.odometry import OdometryConfig, run_odometry
+    from ladar_core.simulate import simulate_run
+    from ladar_core.trajectory import builtin_trajectory
+
+    run = simulate_run(
+        builtin_scene("ant"),
+        builtin_trajectory("ant-loop"),
+        SENSOR,
+        noise_sigma=0.02,
+        rng=np.random.default_rng(0),
+    )
+    assert run.scans[0].scan_period > 0
+    odometry = run_odometry(run.scans, make_matcher("histogram"), OdometryConfig(revisit="never"))
+    closure = close_loops(run.scans, odometry)
+    truth = relative(run.truth.poses[0], run.truth.poses)[odometry.indices]
+    before, after = _worst(odometry.poses, truth), _worst(closure.poses, truth)
+    assert closure.n_loops > 20
+    assert before > 0.04 and after < 0.5 * before
+    heading = [
+        np.abs(np.angle(np.exp(1j * (p[:, 2] - truth[:, 2])))).max()
+        for p in (odometry.poses, closure.poses)
+    ]
+    assert heading[1] < heading[0] + math.radians(0.1)
