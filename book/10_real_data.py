@@ -877,8 +877,9 @@ for name in LOGS:
 # does not depend on the pose: the histogram of its ranges. For each node it takes the five
 # older nodes with the nearest descriptors among those at least 5 m of path back and within
 # 2 m + 25 % of that path in the odometry. It matches each with the histogram matcher over the
-# whole circle of rotation and its whole ±2 m window of translation, so that the drift does
-# not matter within those bounds. A match is a loop hypothesis when it is usable, not
+# whole circle of rotation and ±4 m of translation (a window of 8 m, twice the odometry's), so
+# that the drift does not matter within those bounds. Scans of a spinning scanner are first
+# compensated for the motion during their sweep, as the odometry compensates them. A match is a loop hypothesis when it is usable, not
 # degenerate, has an inlier share of at least 70 %, and its turn differs from the odometry's by
 # no more than 10° + 0.3° per metre of path. It is kept when a hypothesis between nearby nodes
 # agrees with it through the odometry. Odometry steps and kept loops then form a pose graph;
@@ -992,8 +993,8 @@ loop_table
 # ICP's below the scan-matching row. On ACES the improved histogram matcher's run gets there
 # as well; ICP's does in some runs and not in others. Open3D's ICP differs a little from one
 # run to the next, and whether the loop search finds ACES's largest loop after that run's
-# drift differs with it: from 0.11 m to 2.0 m on all relations in the runs made while writing
-# this chapter (2.0 m when that loop is missed). ACES's long corridors look alike for tens of
+# drift differs with it: from 0.11 m to 2.1 m on all relations in the runs made while writing
+# this chapter (about 2 m when that loop is missed). ACES's long corridors look alike for tens of
 # metres, and its
 # largest loop closes only after about 280 m of path. By then the default matcher's odometry
 # puts the two ends 59 m apart and turned by 66°: within the default bounds (72 m and 94°), but
@@ -1043,9 +1044,9 @@ pd.DataFrame(sensitivity_rows).T
 # wider bounds. Wider bounds have a price, because the five candidates are the nearest
 # descriptors among all the nodes inside the bounds, and a range histogram is a weak signature
 # once there are hundreds of them. In a test while writing this chapter, widening both
-# growths (to 0.5 and 0.6° per metre) found ACES's largest loop in an ICP run that had missed
-# it, and lost it in the default matcher's run (0.59 m on all relations). That is why the
-# defaults stay where they are. The second round, whose bounds
+# growths (to 0.5 and 0.6° per metre) took an ICP run that had missed ACES's largest loop
+# from 2.06 to 0.45 m on all relations, and the default matcher's run from 0.055 to 0.59 m.
+# That is why the defaults stay where they are. The second round, whose bounds
 # grow five times slower, finds what the first one missed once the graph has taken most of
 # the drift out.
 #
