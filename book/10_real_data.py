@@ -879,10 +879,11 @@ for name in LOGS:
 # 2 m + 25 % of that path in the odometry. It matches each with the histogram matcher over the
 # whole circle of rotation and ±4 m of translation (a window of 8 m, twice the odometry's), so
 # that the drift does not matter within those bounds. Scans of a spinning scanner are first
-# compensated for the motion during their sweep, as the odometry compensates them. A match is a loop hypothesis when it is usable, not
-# degenerate, has an inlier share of at least 70 %, and its turn differs from the odometry's by
-# no more than 10° + 0.3° per metre of path. It is kept when a hypothesis between nearby nodes
-# agrees with it through the odometry. Odometry steps and kept loops then form a pose graph;
+# compensated for the motion during their sweep, as the odometry compensates them. A match is
+# a loop hypothesis when it is usable, not degenerate, has an inlier share of at least 70 %, and
+# its turn differs from the odometry's by no more than 10° + 0.3° per metre of path. It is
+# kept when a hypothesis between nearby nodes agrees with it through the odometry. Odometry
+# steps and kept loops then form a pose graph;
 # loops are robust edges (dynamic covariance scaling) and the graph is solved five times with a
 # falling robust scale, so that loops the rest of the graph does not support lose their weight.
 # Then the search runs a second time, around the corrected poses and with bounds that grow five
