@@ -869,8 +869,18 @@ for name in LOGS:
 # degrees (the printed largest drifts). The wheel odometry turns steadily too far, by hundreds of
 # degrees on Intel; the thesis-exact matcher's heading jumps by whole multiples of 90° where
 # a rectangular room's symmetric histograms fooled it. A heading error of 30° moves the far side
-# of a 30 m building by 15 m, which is what the long relations measure. Better matching alone
-# cannot remove an error that grows with every step; recognising a place seen before can.
+# of a 30 m building by 15 m, which is what the long relations measure.
+#
+# Not all of it is slow. On ACES, about 9 minutes in, every laser matcher loses some 50° within
+# ten seconds (the default matcher's drift goes from 2° at 535 s to 53° at 545 s). The robot
+# turns fast there, up to about 140° per second against the relations (35° between two scans
+# 0.24 s apart), and then the log drops 3 s of scans in mid-turn. The matchers turn too little
+# at each of those steps. No relation of 10 s or less spans that gap; the long relations and
+# the glue say how far the robot really turned. The wheel odometry, logged through the gap,
+# does not lose that turn (its drift changes by 16° there).
+#
+# Better matching alone cannot remove an error that grows with every step; recognising a place
+# seen before can.
 #
 # `ladar_core.loops.close_loops` does that for a finished odometry run (`ladar odometry
 # --loops`). It takes a node every 0.3 m or 10° of the run, and gives each node a descriptor that
