@@ -871,8 +871,9 @@ for name in LOGS:
 # a rectangular room's symmetric histograms fooled it. A heading error of 30° moves the far side
 # of a 30 m building by 15 m, which is what the long relations measure.
 #
-# Not all of it is slow. On ACES, about 9 minutes in, every laser matcher loses some 50° within
-# ten seconds (the default matcher's drift goes from 2° at 535 s to 53° at 545 s). The robot
+# Not all of it is slow. On ACES, about 9 minutes in, every laser matcher's heading jumps by
+# tens of degrees or more within ten seconds (the default matcher's drift goes from 2° at 535 s
+# to 53° at 545 s). The robot
 # turns fast there, up to about 140° per second against the relations (35° between two scans
 # 0.24 s apart), and then the log drops 3 s of scans in mid-turn. The matchers turn too little
 # at each of those steps. No relation of 10 s or less spans that gap; the long relations and
