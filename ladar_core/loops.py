@@ -85,7 +85,8 @@ class LoopClosureConfig:
         That scale (the corrected poses have drifted less than the odometry).
     consistency_window : int
         Two hypotheses check each other when both of their nodes are this many nodes apart at
-        most.
+        most. They agree when the one, carried through the odometry between their nodes,
+        predicts the other within 10 cm + 2 % and 1° + 0.5° per metre of that path.
     min_partners : int
         Agreeing neighbours a hypothesis needs to be kept (0 keeps every hypothesis).
     odometry_sigma, odometry_sigma_per_metre : float
