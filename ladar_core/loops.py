@@ -19,7 +19,10 @@ odometry puts it. :func:`close_loops` corrects a finished odometry run (offline)
 4. *Consistency.* A hypothesis is kept when another one between nearby nodes agrees with it
    through the odometry (single wrong matches seldom agree with a neighbour's).
 5. *Pose graph.* Odometry steps and kept loops become edges of a pose graph
-   (:mod:`ladar_core.posegraph`); loops are robust edges, and the graph is solved with a
+   (:mod:`ladar_core.posegraph`). A step keeps only ``weak_step_share`` of its information
+   along an axis its matches flagged degenerate, and along every axis when one of them was
+   unusable: where the odometry itself was unsure, the loops may move it most. Loops are
+   robust edges, and the graph is solved with a
    falling robust scale, so that loops the rest of the graph does not support lose their
    weight. Every scan's pose follows its node.
 6. *Another round.* The search runs again around the corrected poses, with bounds that grow
@@ -96,6 +99,10 @@ class LoopClosureConfig:
         The same for its heading, degrees (and degrees per metre).
     odometry_sigma_rotation_per_turn : float
         A part of the heading's standard deviation proportional to the step's turn.
+    weak_step_share : float
+        Share of its information an odometry step keeps along an axis that one of its matches
+        flagged degenerate (along a corridor), and along every axis when one of its matches was
+        unusable: the loops may then move it there more freely.
     loop_sigma, loop_sigma_rotation_deg : float
         Standard deviation of a loop edge (metres, degrees).
     robust_scales : tuple of float
@@ -125,6 +132,7 @@ class LoopClosureConfig:
     odometry_sigma_rotation_deg: float = 0.2
     odometry_sigma_rotation_per_metre_deg: float = 0.5
     odometry_sigma_rotation_per_turn: float = 0.02
+    weak_step_share: float = 0.1
     loop_sigma: float = 0.05
     loop_sigma_rotation_deg: float = 1.0
     robust_scales: tuple = (1e6, 1e4, 1e3, 100.0, 10.0)
@@ -147,6 +155,7 @@ class LoopClosureConfig:
             "turn_bound_deg",
             "odometry_sigma",
             "odometry_sigma_rotation_deg",
+            "weak_step_share",
             "loop_sigma",
             "loop_sigma_rotation_deg",
             "loop_window",
@@ -169,6 +178,8 @@ class LoopClosureConfig:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"{name} must be non-negative and finite, got {value!r}")
+        if not 0 < self.weak_step_share <= 1:
+            raise ValueError(f"weak_step_share must lie in (0, 1], got {self.weak_step_share!r}")
         if not 0 <= self.min_quality <= 1:
             raise ValueError(f"min_quality must lie in [0, 1], got {self.min_quality!r}")
         scales = tuple(float(s) for s in self.robust_scales)
@@ -328,7 +339,24 @@ def _consistent(hypotheses, node_poses, path, cfg) -> np.ndarray:
     return partners >= cfg.min_partners
 
 
-def _odometry_information(steps, cfg) -> np.ndarray:
+def _weak_axes(odometry: OdometryResult, nodes: np.ndarray) -> np.ndarray:
+    """Which axes (x, y, heading) of each node step the odometry's own matches left weak, shape
+    (N - 1, 3): an axis a usable match in the step flagged degenerate, every axis of a step
+    in which a match was unusable (the scan then got the predicted pose)."""
+    per_scan = np.zeros((len(odometry.poses), 3), dtype=bool)
+    for k, match in zip(range(len(per_scan)), odometry.results, strict=False):
+        if match is None:
+            continue
+        if not match.usable:
+            per_scan[k] = True
+        else:
+            per_scan[k, 0] = match.degenerate_x
+            per_scan[k, 1] = match.degenerate_y
+    counts = np.r_[np.zeros((1, 3)), np.cumsum(per_scan, axis=0)]
+    return counts[nodes[1:] + 1] - counts[nodes[:-1] + 1] > 0
+
+
+def _odometry_information(steps, weak, cfg) -> np.ndarray:
     length = np.hypot(steps[:, 0], steps[:, 1])
     sigma = cfg.odometry_sigma + cfg.odometry_sigma_per_metre * length
     sigma_rotation = (
@@ -339,6 +367,8 @@ def _odometry_information(steps, cfg) -> np.ndarray:
     information = np.zeros((len(steps), 3, 3))
     information[:, 0, 0] = information[:, 1, 1] = sigma**-2
     information[:, 2, 2] = sigma_rotation**-2
+    diagonal = np.arange(3)
+    information[:, diagonal, diagonal] *= np.where(weak, cfg.weak_step_share, 1.0)
     return information
 
 
@@ -346,7 +376,7 @@ def _count_on(progress, done, node):
     progress(done + node)
 
 
-def _solve(node_poses, steps, loops, cfg) -> GraphSolution:
+def _solve(node_poses, steps, weak, loops, cfg) -> GraphSolution:
     """The pose graph of the odometry steps and the loops (rows i, j, x, y, psi, ...), solved
     from the odometry with the falling robust scales."""
     loop_information = np.diag(
@@ -356,7 +386,8 @@ def _solve(node_poses, steps, loops, cfg) -> GraphSolution:
     edges = np.r_[chain, loops[:, :2].astype(np.int64)]
     measurements = np.r_[steps, loops[:, 2:5]]
     information = np.r_[
-        _odometry_information(steps, cfg), np.broadcast_to(loop_information, (len(loops), 3, 3))
+        _odometry_information(steps, weak, cfg),
+        np.broadcast_to(loop_information, (len(loops), 3, 3)),
     ]
     robust = np.r_[np.zeros(len(steps), bool), np.ones(len(loops), bool)]
     estimate = node_poses
@@ -421,6 +452,7 @@ def close_loops(
     node_poses = poses[nodes]
     steps = relative(node_poses[:-1], node_poses[1:])
     path = np.r_[0.0, np.cumsum(np.hypot(steps[:, 0], steps[:, 1]))]
+    weak = _weak_axes(odometry, nodes)
     velocities = odometry.scan_velocities()
     node_scans = [deskew(scans[int(indices[k])], velocities[k]) for k in nodes]
     descriptors = np.array(
@@ -445,7 +477,7 @@ def close_loops(
         kept = hypotheses[_consistent(hypotheses, node_poses, path, cfg)]
         if not len(kept):
             continue
-        graph = _solve(node_poses, steps, kept, cfg)
+        graph = _solve(node_poses, steps, weak, kept, cfg)
         estimate = graph.poses
     if graph is None:
         return LoopClosureResult(

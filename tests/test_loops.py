@@ -200,3 +200,29 @@ def test_a_simulated_loop_of_a_spinning_scanner_is_closed_on_deskewed_scans():
         for p in (odometry.poses, closure.poses)
     ]
     assert heading[1] < heading[0] + math.radians(0.1)
+
+
+def test_steps_the_odometry_was_unsure_of_are_weak_where_it_was():
+    from ladar_core.loops import _weak_axes
+    from ladar_core.matchers.base import MatchResult
+
+    def match(usable=True, along_x=False, along_y=False):
+        return MatchResult(np.zeros(3), usable, degenerate_x=along_x, degenerate_y=along_y)
+
+    results = (None, match(), match(along_x=True), match(), match(usable=False), match(), match())
+    n = len(results)
+    odometry = OdometryResult(
+        indices=np.arange(n),
+        times=np.arange(n, dtype=float),
+        poses=np.c_[np.arange(n, dtype=float), np.zeros((n, 2))],
+        usable=np.array([r is None or r.usable for r in results]),
+        keyframe=np.ones(n, bool),
+        revisited=np.zeros(n, bool),
+        results=results,
+        reasons=collections.Counter(),
+    )
+    weak = _weak_axes(odometry, np.array([0, 1, 3, 5, 6]))
+    # steps 0->1, 1->3 (scan 2 degenerate along x), 3->5 (scan 4 unusable), 5->6
+    np.testing.assert_array_equal(
+        weak, [[False] * 3, [True, False, False], [True] * 3, [False] * 3]
+    )
