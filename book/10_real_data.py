@@ -1057,7 +1057,7 @@ pd.DataFrame(sensitivity_rows).T
 # descriptors among all the nodes inside the bounds, and a range histogram is a weak signature
 # once there are hundreds of them. In a test while writing this chapter, widening both
 # growths (to 0.5 and 0.6° per metre) took an ICP run that had missed ACES's largest loop
-# from 2.06 to 0.45 m on all relations, and the default matcher's run from 0.055 to 0.59 m.
+# from 2.06 to 0.42 m on all relations, and the default matcher's run from 0.054 to 0.61 m.
 # That is why the defaults stay where they are. The second round, whose bounds
 # grow five times slower, finds what the first one missed once the graph has taken most of
 # the drift out.
