@@ -894,8 +894,10 @@ for name in LOGS:
 # a loop hypothesis when it is usable, not degenerate, has an inlier share of at least 70 %, and
 # its turn differs from the odometry's by no more than 10° + 0.3° per metre of path. It is
 # kept when a hypothesis between nearby nodes agrees with it through the odometry. Odometry
-# steps and kept loops then form a pose graph;
-# loops are robust edges (dynamic covariance scaling) and the graph is solved five times with a
+# steps and kept loops then form a pose graph. A step keeps a tenth of its weight along an axis
+# where one of its matches was flagged degenerate (along a corridor), and on every axis where a
+# match was unusable, so that the loops move the odometry most where it was least sure. Loops
+# are robust edges (dynamic covariance scaling) and the graph is solved five times with a
 # falling robust scale, so that loops the rest of the graph does not support lose their weight.
 # Then the search runs a second time, around the corrected poses and with bounds that grow five
 # times slower, on node pairs not tried before, and the graph is solved again with the old and
