@@ -1003,25 +1003,26 @@ loop_table
 # %% [markdown]
 # Compare the two numbers in each cell (the printed lines say which estimates end below
 # Kümmerle's row). In the full run, closing the loops takes every laser odometry on Intel from
-# metres on all relations to decimetres or centimetres: the improved histogram matcher's and
-# ICP's below the scan-matching row. On ACES the improved histogram matcher's run gets there
-# as well; ICP's does in some runs and not in others. Open3D's ICP differs a little from one
-# run to the next, and whether the loop search finds ACES's largest loop after that run's
-# drift differs with it: from 0.11 m to 2.1 m on all relations in the runs made while writing
-# this chapter (about 2 m when that loop is missed). ACES's long corridors look alike for tens of
-# metres, and its
-# largest loop closes only after about 280 m of path. By then the default matcher's odometry
-# puts the two ends 59 m apart and turned by 66°: within the default bounds (72 m and 94°), but
-# with most of the building's nodes inside them too. The line-feature run's hypotheses mostly
-# fail the consistency check, and the thesis-exact run's 90° jumps leave almost none that
-# agrees with its odometry; on ACES its error even grows a little.
+# metres on all relations to decimetres or centimetres: the improved histogram matcher's, ICP's
+# and the line matcher's below the scan-matching row. On ACES the improved histogram matcher's
+# run gets there as well; ICP's does in some runs and not in others. Open3D's ICP differs a
+# little from one run to the next, and whether the loop search finds ACES's largest loop after
+# that run's drift differs with it: from 0.11 m to 2.1 m on all relations in the runs made
+# while writing this chapter (about 2 m when that loop is missed). ACES's long corridors look
+# alike for tens of metres, and its largest loop closes only after about 280 m of path. By
+# then the default matcher's odometry puts the two ends 59 m apart and turned by 66°: within
+# the default bounds (72 m and 94°), but with most of the building's nodes inside them too. The
+# line-feature run's hypotheses mostly fail the consistency check, and the thesis-exact run's
+# 90° jumps leave almost none that agrees with its odometry; on ACES its error even grows a
+# little.
 #
-# The short-span errors stay near the odometry's (within about a millimetre for the improved
-# histogram matcher), but most rise a little. Each loop holds its node with a match error of a
-# centimetre or two, and hundreds of loops jitter neighbouring nodes against each other. On
-# Intel this takes the default matcher's short-span error from just under the 2 cm goal to just
-# over it; the goals table below lists both estimates. The seconds are those of the loop
-# closure alone (both rounds), in a worker beside another.
+# The short-span errors stay near the odometry's: within about a millimetre for the improved
+# histogram matcher, which on ACES even gains a little, while most of the others rise a little.
+# Each loop holds its node with a match error of a centimetre or two, and hundreds of loops
+# jitter neighbouring nodes against each other. On Intel this takes the default matcher's
+# short-span error from just under the 2 cm goal to just over it; the goals table below lists
+# both estimates. The seconds are those of the loop closure alone (both rounds), in a worker
+# beside another.
 #
 # How much do these numbers depend on the settings? Each row below changes one of them, the
 # rest at their defaults, on the default matcher's runs:
