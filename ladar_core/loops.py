@@ -50,7 +50,7 @@ from .frames import compose, inverse, relative, wrap_angle
 from .matchers import make_matcher
 from .matchers.base import Matcher, MotionPrior
 from .odometry import OdometryResult
-from .posegraph import GraphSolution, optimize_pose_graph
+from .posegraph import GraphSolution, diagonal_information, optimize_pose_graph
 from .scan import Scan
 
 __all__ = ["LoopClosureConfig", "LoopClosureResult", "close_loops", "range_descriptor"]
@@ -364,9 +364,7 @@ def _odometry_information(steps, weak, cfg) -> np.ndarray:
         + math.radians(cfg.odometry_sigma_rotation_per_metre_deg) * length
         + cfg.odometry_sigma_rotation_per_turn * np.abs(steps[:, 2])
     )
-    information = np.zeros((len(steps), 3, 3))
-    information[:, 0, 0] = information[:, 1, 1] = sigma**-2
-    information[:, 2, 2] = sigma_rotation**-2
+    information = diagonal_information(sigma, sigma_rotation)
     diagonal = np.arange(3)
     information[:, diagonal, diagonal] *= np.where(weak, cfg.weak_step_share, 1.0)
     return information
@@ -379,8 +377,8 @@ def _count_on(progress, done, node):
 def _solve(node_poses, steps, weak, loops, cfg) -> GraphSolution:
     """The pose graph of the odometry steps and the loops (rows i, j, x, y, psi, ...), solved
     from the odometry with the falling robust scales."""
-    loop_information = np.diag(
-        [cfg.loop_sigma**-2, cfg.loop_sigma**-2, math.radians(cfg.loop_sigma_rotation_deg) ** -2]
+    loop_information = diagonal_information(
+        cfg.loop_sigma, math.radians(cfg.loop_sigma_rotation_deg)
     )
     chain = np.c_[np.arange(len(node_poses) - 1), np.arange(1, len(node_poses))]
     edges = np.r_[chain, loops[:, :2].astype(np.int64)]

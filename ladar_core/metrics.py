@@ -20,7 +20,7 @@ import numpy as np
 from .frames import check_poses, compose, relative, wrap_angle
 from .io.carmen import SkippedLine
 from .io.errors import FileFormatError, numbered_lines, open_text
-from .posegraph import optimize_pose_graph
+from .posegraph import diagonal_information, optimize_pose_graph
 
 __all__ = [
     "RelationErrors",
@@ -173,6 +173,18 @@ def _stamp_index(times: np.ndarray) -> dict:
     return index
 
 
+def _relation_indices(times: np.ndarray, relations: Relations) -> tuple[np.ndarray, np.ndarray]:
+    """The positions in ``times`` of each relation's two stamps (-1 where a stamp is not there),
+    two integer arrays of shape (len(relations),)."""
+    index = _stamp_index(times)
+
+    def positions(stamps):
+        rounded = np.round(stamps, _STAMP_DECIMALS)
+        return np.array([index.get(float(t), -1) for t in rounded], dtype=np.intp)
+
+    return positions(relations.t1), positions(relations.t2)
+
+
 def relation_errors(times, poses, relations: Relations) -> RelationErrors:
     """The relation metric of an estimated trajectory.
 
@@ -193,12 +205,9 @@ def relation_errors(times, poses, relations: Relations) -> RelationErrors:
     poses = check_poses(poses, "poses")
     if poses.shape != (times.size, 3):
         raise ValueError(f"Expected poses with shape ({times.size}, 3), got {poses.shape}")
-    index = _stamp_index(times)
-    i1 = [index.get(float(t)) for t in np.round(relations.t1, _STAMP_DECIMALS)]
-    i2 = [index.get(float(t)) for t in np.round(relations.t2, _STAMP_DECIMALS)]
-    found = np.array([a is not None and b is not None for a, b in zip(i1, i2, strict=True)])
-    a = np.array([i for i, f in zip(i1, found, strict=True) if f], dtype=int)
-    b = np.array([i for i, f in zip(i2, found, strict=True) if f], dtype=int)
+    i1, i2 = _relation_indices(times, relations)
+    found = (i1 >= 0) & (i2 >= 0)
+    a, b = i1[found], i2[found]
     estimated = relative(poses[a], poses[b]) if a.size else np.zeros((0, 3))
     error = relative(relations.motion[found], estimated) if a.size else np.zeros((0, 3))
     return RelationErrors(
@@ -312,20 +321,17 @@ def relation_trajectory(
         )
     if not (relation_sigma > 0 and relation_sigma_rotation_deg > 0):
         raise ValueError("relation_sigma and relation_sigma_rotation_deg must be positive")
-    index = _stamp_index(times)
-    i1 = np.array([index.get(float(t), -1) for t in np.round(relations.t1, _STAMP_DECIMALS)])
-    i2 = np.array([index.get(float(t), -1) for t in np.round(relations.t2, _STAMP_DECIMALS)])
+    i1, i2 = _relation_indices(times, relations)
     keep = (i1 >= 0) & (i2 >= 0) & (i1 != i2)
     if not keep.any():
         raise ValueError("no relation joins two of the estimate's stamps")
     steps = relative(poses[:-1], poses[1:])
-    sigma = 0.01 + 0.05 * np.hypot(steps[:, 0], steps[:, 1])
-    sigma_rotation = math.radians(0.5) + 0.05 * np.abs(steps[:, 2])
-    chain_information = np.zeros((len(steps), 3, 3))
-    chain_information[:, 0, 0] = chain_information[:, 1, 1] = sigma**-2
-    chain_information[:, 2, 2] = sigma_rotation**-2
-    relation_information = np.diag(
-        [relation_sigma**-2, relation_sigma**-2, math.radians(relation_sigma_rotation_deg) ** -2]
+    chain_information = diagonal_information(
+        0.01 + 0.05 * np.hypot(steps[:, 0], steps[:, 1]),
+        math.radians(0.5) + 0.05 * np.abs(steps[:, 2]),
+    )
+    relation_information = diagonal_information(
+        relation_sigma, math.radians(relation_sigma_rotation_deg)
     )
     edges = np.r_[np.c_[np.arange(len(steps)), np.arange(1, len(poses))], np.c_[i1, i2][keep]]
     information = np.r_[

@@ -24,7 +24,7 @@ import scipy.sparse.linalg as sparse_linalg
 
 from .frames import check_poses, relative, wrap_angle
 
-__all__ = ["GraphSolution", "optimize_pose_graph"]
+__all__ = ["GraphSolution", "diagonal_information", "optimize_pose_graph"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -50,6 +50,30 @@ class GraphSolution:
     weights: np.ndarray
     iterations: int
     converged: bool
+
+
+def diagonal_information(sigma, sigma_rotation) -> np.ndarray:
+    """Information matrices of measurements with independent errors: ``diag(1/sigma^2,
+    1/sigma^2, 1/sigma_rotation^2)``.
+
+    Parameters
+    ----------
+    sigma : float or array_like, shape (m,)
+        Standard deviation of each translation coordinate, metres.
+    sigma_rotation : float or array_like, shape (m,)
+        Standard deviation of the heading, radians.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, 3) for scalars, or (m, 3, 3)
+    """
+    sigma, sigma_rotation = np.broadcast_arrays(
+        np.asarray(sigma, dtype=float), np.asarray(sigma_rotation, dtype=float)
+    )
+    information = np.zeros((*sigma.shape, 3, 3))
+    information[..., 0, 0] = information[..., 1, 1] = sigma**-2
+    information[..., 2, 2] = sigma_rotation**-2
+    return information
 
 
 def _errors_and_jacobians(poses, first, second, measured):

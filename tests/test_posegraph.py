@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ladar_core.frames import compose, relative
-from ladar_core.posegraph import _errors_and_jacobians, optimize_pose_graph
+from ladar_core.posegraph import _errors_and_jacobians, diagonal_information, optimize_pose_graph
 
 
 def _square_run(rng, n=40, noise=0.002, turn_bias=0.01):
@@ -111,3 +111,13 @@ def test_bad_graphs_are_refused(change, message):
     graph.update(change)
     with pytest.raises(ValueError, match=message):
         optimize_pose_graph(**graph)
+
+
+def test_diagonal_information_of_one_or_many_measurements():
+    one = diagonal_information(0.02, 0.01)
+    np.testing.assert_allclose(one, np.diag([2500.0, 2500.0, 10000.0]))
+    many = diagonal_information([0.1, 0.5], 0.1)
+    assert many.shape == (2, 3, 3)
+    np.testing.assert_allclose(many[:, 0, 0], [100.0, 4.0])
+    np.testing.assert_allclose(many[:, 2, 2], 100.0)
+    np.testing.assert_array_equal(many[:, 0, 1], 0.0)
