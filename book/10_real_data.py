@@ -756,26 +756,43 @@ def world_points(scans, poses):
     return np.column_stack([x[valid], y[valid]])
 
 
-fig, axes = plt.subplots(1, 2, figsize=(13, 6.5))
-results["maps"] = {}
-for ax, name in zip(axes, LOGS, strict=True):
-    result = runs[name][DEFAULT]["result"]
-    points = world_points([logs[name].scans[i] for i in result.indices], result.poses)
-    shown = points[rng.choice(len(points), size=min(MAP_POINTS, len(points)), replace=False)]
-    ax.scatter(*shown.T, s=0.05, color="k", alpha=0.5, rasterized=True)
-    ax.plot(*result.poses[:, :2].T, color="tab:red", linewidth=0.6, label="estimated path")
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m), first pose's frame")
-    ax.set_ylabel("y (m)")
-    ax.set_title(f"{LOGS[name]}: map from the default matcher's poses")
-    ax.legend(loc="upper right", fontsize=8)
-    results["maps"][name] = {
+def draw_maps(poses_of: dict, path_label: str, title: str) -> dict:
+    """Both logs' maps side by side: every scan of the default matcher's run put into the world
+    at its pose in ``poses_of[name]``, `MAP_POINTS` returns drawn at random, and the path.
+    Returns ``{name: (all points, points drawn)}``."""
+    fig, axes = plt.subplots(1, 2, figsize=(13, 6.5))
+    drawn = {}
+    for ax, name in zip(axes, LOGS, strict=True):
+        result = runs[name][DEFAULT]["result"]
+        poses = poses_of[name]
+        points = world_points([logs[name].scans[i] for i in result.indices], poses)
+        shown = points[rng.choice(len(points), size=min(MAP_POINTS, len(points)), replace=False)]
+        ax.scatter(*shown.T, s=0.05, color="k", alpha=0.5, rasterized=True)
+        ax.plot(*poses[:, :2].T, color="tab:red", linewidth=0.6, label=path_label)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m), first pose's frame")
+        ax.set_ylabel("y (m)")
+        ax.set_title(f"{LOGS[name]}: {title}")
+        ax.legend(loc="upper right", fontsize=8)
+        drawn[name] = (points, shown)
+    fig.tight_layout()
+    plt.show()
+    return drawn
+
+
+maps = draw_maps(
+    {name: runs[name][DEFAULT]["result"].poses for name in LOGS},
+    "estimated path",
+    "map from the default matcher's poses",
+)
+results["maps"] = {
+    name: {
         "points": len(points),
         "shown": len(shown),
         "extent_m": np.percentile(points, 99, axis=0) - np.percentile(points, 1, axis=0),
     }
-fig.tight_layout()
-plt.show()
+    for name, (points, shown) in maps.items()
+}
 
 # %% [markdown]
 # Look at the walls: where they are drawn once, sharp, the odometry held; where they are drawn
@@ -945,6 +962,13 @@ sensitivity_jobs = {
 }
 closed = {name: {key: loop_jobs[name, key].result() for key in CONFIGS} for name in LOGS}
 results["loops"] = {name: {} for name in LOGS}
+# The table's columns: (which relations, which error, digits), without and with loops.
+BEFORE_AFTER = (
+    ("all", "translation_mean_m", 3),
+    ("all", "rotation_mean_deg", 2),
+    ("short", "translation_mean_m", 4),
+    ("short", "rotation_mean_deg", 3),
+)
 loop_rows = []
 for name in LOGS:
     for key, (label, _, _) in CONFIGS.items():
@@ -952,20 +976,17 @@ for name in LOGS:
         errors[name][f"{key}+loops"] = relation_errors(
             runs[name][key]["result"].times, run["poses"], relations[name]
         )
-        rec = {**scores(errors[name][f"{key}+loops"])}
+        rec = scores(errors[name][f"{key}+loops"])
         rec.update({k: v for k, v in run.items() if k != "poses"})
         results["loops"][name][key] = rec
         loop_rows.append(
             [
                 LOGS[name],
                 label,
-                f"{before['all']['translation_mean_m']:.3f} → "
-                f"{rec['all']['translation_mean_m']:.3f}",
-                f"{before['all']['rotation_mean_deg']:.2f} → {rec['all']['rotation_mean_deg']:.2f}",
-                f"{before['short']['translation_mean_m']:.4f} → "
-                f"{rec['short']['translation_mean_m']:.4f}",
-                f"{before['short']['rotation_mean_deg']:.3f} → "
-                f"{rec['short']['rotation_mean_deg']:.3f}",
+                *(
+                    f"{before[part][field]:.{digits}f} → {rec[part][field]:.{digits}f}"
+                    for part, field, digits in BEFORE_AFTER
+                ),
                 f"{rec['hypotheses']} / {rec['consistent']} / {rec['trusted']}",
                 f"{rec['seconds']:.1f}",
             ]
@@ -1068,21 +1089,11 @@ pd.DataFrame(sensitivity_rows).T
 # The maps from the loop-closed poses of the default matcher, drawn as before:
 
 # %%
-fig, axes = plt.subplots(1, 2, figsize=(13, 6.5))
-for ax, name in zip(axes, LOGS, strict=True):
-    result = runs[name][DEFAULT]["result"]
-    poses = closed[name][DEFAULT]["poses"]
-    points = world_points([logs[name].scans[i] for i in result.indices], poses)
-    shown = points[rng.choice(len(points), size=min(MAP_POINTS, len(points)), replace=False)]
-    ax.scatter(*shown.T, s=0.05, color="k", alpha=0.5, rasterized=True)
-    ax.plot(*poses[:, :2].T, color="tab:red", linewidth=0.6, label="path with loops closed")
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m), first pose's frame")
-    ax.set_ylabel("y (m)")
-    ax.set_title(f"{LOGS[name]}: map after loop closure")
-    ax.legend(loc="upper right", fontsize=8)
-fig.tight_layout()
-plt.show()
+_ = draw_maps(
+    {name: closed[name][DEFAULT]["poses"] for name in LOGS},
+    "path with loops closed",
+    "map after loop closure",
+)
 
 # %% [markdown]
 # The walls that were drawn twice in the maps above are drawn once. Where a long stretch of
