@@ -8,9 +8,11 @@ they are masked by :attr:`Scan.valid` and never used as points.
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import functools
 import math
+import threading
 from collections.abc import Iterable, Iterator, Sequence
 
 import numpy as np
@@ -18,13 +20,53 @@ import numpy as np
 from .frames import check_poses
 from .sensors import FULL_TURN, SensorModel
 
-__all__ = ["Scan", "ScanSequence"]
+__all__ = ["Scan", "ScanSequence", "beam_directions"]
 
 
 def _frozen(values, dtype=float) -> np.ndarray:
     arr = np.array(values, dtype=dtype)
     arr.setflags(write=False)
     return arr
+
+
+# The beams' unit vectors of the last few beam geometries (the scans of one scanner share theirs;
+# the cosines and sines would otherwise be most of the time it takes to turn ranges into points).
+_DIRECTIONS: collections.OrderedDict = collections.OrderedDict()
+_DIRECTIONS_KEPT = 8
+_DIRECTIONS_LOCK = threading.Lock()
+
+
+def beam_directions(angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Cosines and sines of beam angles, remembered for the last few distinct sets of angles.
+
+    Parameters
+    ----------
+    angles : numpy.ndarray, shape (n,)
+        Beam angles, radians.
+
+    Returns
+    -------
+    cos, sin : numpy.ndarray, shape (n,)
+        Read-only.
+    """
+    angles = np.asarray(angles, dtype=float)
+    if not angles.size:
+        return np.cos(angles), np.sin(angles)
+    key = (angles.size, float(angles[0]), float(angles[-1]), float(angles[angles.size // 2]))
+    with _DIRECTIONS_LOCK:
+        hit = _DIRECTIONS.get(key)
+        if hit is not None and np.array_equal(hit[0], angles):
+            _DIRECTIONS.move_to_end(key)
+            return hit[1], hit[2]
+    cos, sin = np.cos(angles), np.sin(angles)
+    kept = _frozen(angles), cos, sin
+    for arr in kept[1:]:
+        arr.setflags(write=False)
+    with _DIRECTIONS_LOCK:
+        _DIRECTIONS[key] = kept
+        while len(_DIRECTIONS) > _DIRECTIONS_KEPT:
+            _DIRECTIONS.popitem(last=False)
+    return cos, sin
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -147,11 +189,20 @@ class Scan:
         """Median angle between consecutive beams, radians (NaN for fewer than two beams)."""
         if len(self) < 2:
             return math.nan
-        steps = np.diff(self.angles)
+        if math.isfinite(self.even_step):
+            return self.even_step  # the median, without the sort
+        return float(np.median(np.diff(self.angles)))
+
+    @functools.cached_property
+    def even_step(self) -> float:
+        """The angle between consecutive beams when they are evenly spaced (to 1e-9 of it),
+        radians; NaN when they are not, or for fewer than two beams."""
+        if len(self) < 2:
+            return math.nan
         mean_step = (self.angles[-1] - self.angles[0]) / (len(self) - 1)
-        if np.abs(steps - mean_step).max() <= 1e-9 * max(abs(mean_step), 1e-12):
-            return float(mean_step)  # evenly spaced beams (the median, without the sort)
-        return float(np.median(steps))
+        if np.abs(np.diff(self.angles) - mean_step).max() <= 1e-9 * max(abs(mean_step), 1e-12):
+            return float(mean_step)
+        return math.nan
 
     @functools.cached_property
     def is_full_turn(self) -> bool:
@@ -188,14 +239,16 @@ class Scan:
         numpy.ndarray, shape (m, 2)
             ``(r cos a, r sin a)`` in metres.
         """
-        r, a = self.ranges, self.angles
+        r = self.ranges
+        cos, sin = beam_directions(self.angles)
         if valid_only:
-            r, a = r[self.valid], a[self.valid]
+            valid = self.valid
+            r, cos, sin = r[valid], cos[valid], sin[valid]
         else:
             r = np.where(self.valid, r, np.nan)
         points = np.empty((r.size, 2))
-        np.multiply(r, np.cos(a), out=points[:, 0])
-        np.multiply(r, np.sin(a), out=points[:, 1])
+        np.multiply(r, cos, out=points[:, 0])
+        np.multiply(r, sin, out=points[:, 1])
         return points
 
     def with_ranges(self, ranges) -> Scan:

@@ -348,7 +348,15 @@ def test_a_setting_the_matcher_does_not_have_is_named_with_its_settings(cls):
 
 @pytest.mark.parametrize(
     "setting",
-    [{"half_window": 0}, {"refine_iterations": 0}, {"refine_max_points": 2.5}, {"max_extent": 0}],
+    [
+        {"half_window": 0},
+        {"refine_iterations": 0},
+        {"refine_max_points": 2.5},
+        {"max_extent": 0},
+        # 450 bins: the main direction's fold onto 90 deg needs a whole number of bins there.
+        {"angle_bin_deg": 0.8},
+        {"angle_bin_deg": 0.7},
+    ],
 )
 def test_improved_matcher_refuses_settings_its_fits_cannot_use(setting):
     name = next(iter(setting))
@@ -417,21 +425,51 @@ def test_refinement_reports_normal_equations_without_a_rotation_as_singular():
     bearings = np.radians(np.arange(-180.0, 180.0, 30.0))
     normals = np.c_[np.cos(bearings), np.sin(bearings)]
     points = 2.0 * normals
-    status, pose, history, *_ = kernels.point_to_line_refinement(
+    status, _, pose, history, *_ = kernels.point_to_line_refinement(
         points,
         normals,
+        np.ones(len(points)),
+        1000,
         points,
         normals,
         np.ones(len(points)),
         bearings,
         True,
+        np.arange(len(points)),
+        bearings[0],
+        np.radians(30.0),
         np.array([0.01, 0.0, 0.0]),
         10,
         0.3,
         0.05,
         0.9,
-        10.0,
+        0.5,
     )
     assert status == kernels.REFINE_SINGULAR
     np.testing.assert_array_equal(pose, [0.01, 0.0, 0.0])  # left where it started
     assert history.shape == (0, 3)
+
+
+@pytest.mark.parametrize("closed", [True, False])
+def test_bearing_lookup_on_the_beam_grid_finds_the_binary_searchs_beam(closed):
+    from ladar_core.matchers import kernels
+
+    rng = np.random.default_rng(7)
+    n, step = (720, np.radians(0.5)) if closed else (181, np.radians(1.0))
+    start = -np.pi if closed else -np.pi / 2
+    beam_index = np.flatnonzero(rng.random(n) > 0.3)  # gaps where beams had no return
+    bearings = start + step * beam_index
+    first_at = kernels._first_at_or_after(beam_index)
+    # Bearings all round, and exactly on beams and half-way between them (the ties).
+    probes = np.r_[
+        rng.uniform(-np.pi, np.pi, 2000),
+        bearings,
+        bearings + 0.5 * step,
+        bearings - 0.5 * step,
+        start + step * np.arange(n),
+    ]
+    for b in probes:
+        px, py = np.cos(b), np.sin(b)
+        looked_up = kernels._nearest_in_bearing(px, py, bearings, closed, first_at, start, step)
+        searched = kernels._nearest_in_bearing(px, py, bearings, closed, first_at, start, np.nan)
+        assert looked_up == searched

@@ -211,6 +211,35 @@ def test_scan_points_in_sensor_frame():
     np.testing.assert_allclose(scan.points(), [[2.0, 0.0], [0.0, 3.0], [-4.0, 0.0]], atol=1e-15)
 
 
+def test_beam_directions_are_remembered_by_value_and_never_confused():
+    from ladar_core.scan import beam_directions
+
+    angles = get_sensor("lms-200").beam_angles()
+    cos, sin = beam_directions(angles)
+    np.testing.assert_array_equal(cos, np.cos(angles))
+    np.testing.assert_array_equal(sin, np.sin(angles))
+    again = beam_directions(angles.copy())  # another scan's copy of the same angles
+    assert again[0] is cos and again[1] is sin
+    with pytest.raises(ValueError, match="read-only"):
+        cos[0] = 2.0
+    # Same length, ends and middle beam, but one beam elsewhere: not the remembered set.
+    nudged = angles.copy()
+    nudged[3] += 1e-3
+    np.testing.assert_array_equal(beam_directions(nudged)[0], np.cos(nudged))
+    assert beam_directions(np.empty(0))[0].shape == (0,)
+
+
+def test_even_beam_step_is_found_and_uneven_beams_have_none():
+    sensor = get_sensor("lms-200")
+    scan = Scan.from_sensor(sensor, np.ones(sensor.n_beams))
+    assert scan.even_step == pytest.approx(math.radians(1.0), rel=1e-12)
+    assert scan.angular_resolution == scan.even_step
+    uneven = Scan(ranges=[1.0, 1.0, 1.0, 1.0], angles=[0.0, 0.1, 0.2, 0.35])
+    assert math.isnan(uneven.even_step)
+    assert uneven.angular_resolution == pytest.approx(0.1)
+    assert math.isnan(Scan(ranges=[1.0], angles=[0.0]).even_step)
+
+
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [

@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from ..scan import Scan
+from ..scan import Scan, beam_directions
 from . import kernels
 
 __all__ = ["LocalGeometry", "local_geometry", "split_runs"]
@@ -41,6 +41,12 @@ class LocalGeometry:
         Index of the stretch of consecutive, close points each point belongs to.
     closed : bool
         The scan covers a full revolution.
+    beam_index : numpy.ndarray of int, shape (m,)
+        Index in the scan of each point's beam.
+    beam_start, beam_step : float
+        First beam angle of the scan and the angle between its beams, radians, when they are
+        evenly spaced (``beam_step`` NaN when not): the points' bearings are then on that grid,
+        and a bearing's nearest points are found without a search.
     """
 
     points: np.ndarray
@@ -50,6 +56,9 @@ class LocalGeometry:
     weight: np.ndarray
     run: np.ndarray
     closed: bool
+    beam_index: np.ndarray
+    beam_start: float
+    beam_step: float
 
 
 def split_runs(points: np.ndarray, bearings: np.ndarray, *, gap_factor: float, min_gap: float):
@@ -131,14 +140,18 @@ def local_geometry(
     for name, value in (("max_extent", max_extent), ("gap_factor", gap_factor)):
         if not (math.isfinite(value) and value > 0):
             raise ValueError(f"Expected a positive {name}, got {value!r}")
-    valid = scan.valid
-    pts = scan.points() if points is None else np.ascontiguousarray(points, dtype=np.float64)
-    bearings = scan.angles[valid]
-    if pts.shape != (bearings.size, 2):
-        raise ValueError(
-            f"Expected points of shape ({bearings.size}, 2), one per valid beam, got {pts.shape}"
-        )
-    ranges = scan.ranges[valid] if points is None else np.hypot(pts[:, 0], pts[:, 1])
+    cos, sin = beam_directions(scan.angles)
+    pts, ranges, bearings, beam_index = kernels.valid_points(
+        scan.ranges, cos, sin, scan.angles, scan.valid
+    )
+    if points is not None:
+        pts = np.ascontiguousarray(points, dtype=np.float64)
+        if pts.shape != (bearings.size, 2):
+            raise ValueError(
+                f"Expected points of shape ({bearings.size}, 2), one per valid beam, got "
+                f"{pts.shape}"
+            )
+        ranges = np.hypot(pts[:, 0], pts[:, 1])
     direction, normal, weight, run = kernels.line_fits(
         pts,
         ranges,
@@ -158,4 +171,7 @@ def local_geometry(
         weight,
         run.astype(np.intp, copy=False),
         scan.is_full_turn,
+        beam_index,
+        float(scan.angles[0]) if len(scan) else math.nan,
+        scan.even_step,
     )

@@ -144,8 +144,9 @@ class HistogramConfig:
             if not (isinstance(value, int) and value >= 1):
                 raise ValueError(f"Expected a whole {name} of at least 1, got {value!r}")
         check_filter_setting(self.filter_setting)
-        if abs(360.0 / self.angle_bin_deg - round(360.0 / self.angle_bin_deg)) > 1e-6:
-            raise ValueError(f"Expected angle_bin_deg to divide 360, got {self.angle_bin_deg!r}")
+        if abs(90.0 / self.angle_bin_deg - round(90.0 / self.angle_bin_deg)) > 1e-6:
+            # The main direction is found in the histogram folded onto 90 deg.
+            raise ValueError(f"Expected angle_bin_deg to divide 90, got {self.angle_bin_deg!r}")
         if abs(self.window / self.distance_bin - round(self.window / self.distance_bin)) > 1e-6:
             raise ValueError("Expected distance_bin to divide window")
 
@@ -154,7 +155,6 @@ class HistogramConfig:
 class _Prepared:
     geometry: LocalGeometry
     angle_spectrum: np.ndarray
-    folded: np.ndarray
     support: float
     # What a scan contributes as the reference (its main direction and distance histograms),
     # computed at its first match as one and kept while it is the keyframe.
@@ -219,9 +219,7 @@ class HistogramMatcher(Matcher):
         hist = soft_circular_histogram(
             geometry.direction, TWO_PI, self._angle_bins, geometry.weight
         )
-        fold = round(self._angle_bins / 4)
-        folded = hist.reshape(4, fold).sum(axis=0)
-        return _Prepared(geometry, np.fft.rfft(hist), folded, float(geometry.weight.sum()))
+        return _Prepared(geometry, np.fft.rfft(hist), float(geometry.weight.sum()))
 
     def match_points(self, reference: Scan, current: Scan, prior: MotionPrior | None):
         cfg = self.config
@@ -313,9 +311,10 @@ class HistogramMatcher(Matcher):
 
     def _main_direction(self, ref: _Prepared) -> float:
         """Main wall direction alpha of the reference, radians in [-pi/4, pi/4)."""
-        folded = ref.folded
-        n = folded.size
-        spectrum = np.fft.rfft(folded) * self._fold_kernel
+        # The histogram folded onto 90 deg (its four quarters summed) has as its spectrum every
+        # fourth frequency of the whole histogram's.
+        n = self._angle_bins // 4
+        spectrum = ref.angle_spectrum[::4] * self._fold_kernel
         smooth = np.fft.irfft(spectrum, n)
         k = int(np.argmax(smooth))
         offset = parabolic_offset(smooth[(k - 1) % n], smooth[k], smooth[(k + 1) % n])
@@ -388,27 +387,28 @@ class HistogramMatcher(Matcher):
     def _refine(self, ref: _Prepared, cur: _Prepared, seed: np.ndarray, prior_pose: np.ndarray):
         cfg = self.config
         geo_r, geo_c = ref.geometry, cur.geometry
-        usable_cur = np.flatnonzero(geo_c.weight > 0)
-        stride = max(1, -(-usable_cur.size // cfg.refine_max_points))
-        usable_cur = usable_cur[::stride]
-        n_src = usable_cur.size
-        status, pose, history, hessian, n_ok, gate, last_step, sigma2, total, robust, normals = (
-            kernels.point_to_line_refinement(
-                geo_c.points[usable_cur],
-                geo_c.normal[usable_cur],
-                geo_r.points,
-                geo_r.normal,
-                geo_r.weight,
-                geo_r.bearings,
-                geo_r.closed,
-                np.asarray(seed, dtype=np.float64),
-                cfg.refine_iterations,
-                cfg.refine_gate,
-                cfg.min_gate,
-                math.cos(math.radians(cfg.max_normal_angle_deg)),
-                max(10.0, cfg.min_inlier_share * n_src),
-            )
+        refined = kernels.point_to_line_refinement(
+            geo_c.points,
+            geo_c.normal,
+            geo_c.weight,
+            cfg.refine_max_points,
+            geo_r.points,
+            geo_r.normal,
+            geo_r.weight,
+            geo_r.bearings,
+            geo_r.closed,
+            geo_r.beam_index,
+            geo_r.beam_start,
+            geo_r.beam_step,
+            np.asarray(seed, dtype=np.float64),
+            cfg.refine_iterations,
+            cfg.refine_gate,
+            cfg.min_gate,
+            math.cos(math.radians(cfg.max_normal_angle_deg)),
+            cfg.min_inlier_share,
         )
+        status, n_src, pose, history, hessian, n_ok, gate, last_step, sigma2, total = refined[:10]
+        robust, normals = refined[10:]
         if status != kernels.REFINE_CONVERGED:
             if status == kernels.REFINE_TOO_FEW:
                 failure = (

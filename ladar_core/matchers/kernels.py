@@ -28,6 +28,7 @@ __all__ = [
     "soft_histograms",
     "stretches",
     "translation_peaks",
+    "valid_points",
 ]
 
 TWO_PI = 2.0 * math.pi
@@ -69,6 +70,38 @@ def stretches(points, ranges, bearings, gap_factor, min_gap):
 
 
 @njit(cache=True, nogil=True)
+def valid_points(ranges, cos, sin, angles, valid):
+    """The points of a scan's valid beams, in beam order.
+
+    Parameters
+    ----------
+    ranges, cos, sin, angles : numpy.ndarray, shape (n,)
+        Ranges (metres), the beams' direction cosines and sines, and their angles (radians).
+    valid : numpy.ndarray of bool, shape (n,)
+
+    Returns
+    -------
+    points : numpy.ndarray, shape (m, 2)
+    valid_ranges, bearings : numpy.ndarray, shape (m,)
+    beam_index : numpy.ndarray of int64, shape (m,)
+    """
+    m = 0
+    for i in range(valid.size):
+        m += 1 if valid[i] else 0
+    points = np.empty((m, 2))
+    valid_ranges, bearings = np.empty(m), np.empty(m)
+    beam_index = np.empty(m, dtype=np.int64)
+    k = 0
+    for i in range(valid.size):
+        if valid[i]:
+            r = ranges[i]
+            points[k, 0], points[k, 1] = r * cos[i], r * sin[i]
+            valid_ranges[k], bearings[k], beam_index[k] = r, angles[i], i
+            k += 1
+    return points, valid_ranges, bearings, beam_index
+
+
+@njit(cache=True, nogil=True)
 def line_fits(
     points,
     ranges,
@@ -91,7 +124,9 @@ def line_fits(
     run : numpy.ndarray of int64, shape (m,)
     """
     m = points.shape[0]
-    x, y = points[:, 0], points[:, 1]
+    x, y = np.empty(m), np.empty(m)
+    for i in range(m):
+        x[i], y[i] = points[i, 0], points[i, 1]
     run, steps = stretches(points, ranges, bearings, gap_factor, min_gap)
     # Arc length along the scan, with a jump between stretches larger than any fit's reach, so
     # that a neighbourhood never crosses into the next stretch.
@@ -102,9 +137,12 @@ def line_fits(
         arc[i + 1] = arc[i] + steps[i]
     for i in range(m):
         arc[i] += run[i] * (2.0 * max_extent + 1.0)
-    direction = np.zeros(m)
-    normal = np.zeros((m, 2))
-    weight = np.zeros(m)
+    # First pass: each neighbourhood's scatter matrix, and whether its first-to-last chord runs
+    # along or against a line's orientation (kept as the chord). The second pass, the
+    # orientations, is a loop without neighbours that the compiler can overlap.
+    cxx, cyy, cxy = np.empty(m), np.empty(m), np.empty(m)
+    chord_x, chord_y = np.empty(m), np.empty(m)
+    count = np.empty(m, dtype=np.int64)
     for i in range(m):
         lo = max(i - half_window, 0)
         while arc[lo] < arc[i] - max_extent:
@@ -113,27 +151,33 @@ def line_fits(
         end = min(i + half_window + 1, m)
         while hi < end and arc[hi] <= arc[i] + max_extent:
             hi += 1
-        count = hi - lo
         sx = sy = sxx = syy = sxy = 0.0
+        xi, yi = x[i], y[i]
         for j in range(lo, hi):
-            u, v = x[j] - x[i], y[j] - y[i]
+            u, v = x[j] - xi, y[j] - yi
             sx += u
             sy += v
             sxx += u * u
             syy += v * v
             sxy += u * v
-        cxx = sxx - sx * sx / count
-        cyy = syy - sy * sy / count
-        cxy = sxy - sx * sy / count
-        half_trace = 0.5 * (cxx + cyy)
-        half_difference = 0.5 * (cxx - cyy)
-        spread = math.sqrt(half_difference * half_difference + cxy * cxy)
+        count[i] = hi - lo
+        cxx[i] = sxx - sx * sx / count[i]
+        cyy[i] = syy - sy * sy / count[i]
+        cxy[i] = sxy - sx * sy / count[i]
+        chord_x[i], chord_y[i] = x[hi - 1] - x[lo], y[hi - 1] - y[lo]
+    direction = np.zeros(m)
+    normal = np.zeros((m, 2))
+    weight = np.zeros(m)
+    for i in range(m):
+        half_trace = 0.5 * (cxx[i] + cyy[i])
+        half_difference = 0.5 * (cxx[i] - cyy[i])
+        spread = math.sqrt(half_difference * half_difference + cxy[i] * cxy[i])
         linearity = spread / half_trace if half_trace > 0 else 0.0
         # The major axis at orientation 0.5 * atan2(2 cxy, cxx - cyy), in [-pi/2, pi/2]; its
         # cosine and sine from those of the double angle (stable half-angle formulas).
-        orientation = 0.5 * math.atan2(2.0 * cxy, cxx - cyy)
+        orientation = 0.5 * math.atan2(2.0 * cxy[i], cxx[i] - cyy[i])
         if spread > 0:
-            cos_double, sin_double = half_difference / spread, cxy / spread
+            cos_double, sin_double = half_difference / spread, cxy[i] / spread
         else:
             cos_double, sin_double = 1.0, 0.0
         if cos_double >= 0.0:
@@ -143,11 +187,9 @@ def line_fits(
             sin_o = math.copysign(math.sqrt(0.5 * (1.0 - cos_double)), sin_double)
             cos_o = 0.5 * sin_double / sin_o
         # Orient the line along the scan order (from the first neighbour to the last).
-        last = hi - 1
-        forward = cos_o * (x[last] - x[lo]) + sin_o * (y[last] - y[lo])
         sign = 1.0
         angle = orientation
-        if forward < 0:
+        if cos_o * chord_x[i] + sin_o * chord_y[i] < 0:
             sign = -1.0
             angle += math.pi
         if angle < 0.0:
@@ -155,7 +197,7 @@ def line_fits(
         direction[i] = angle
         normal[i, 0] = -sign * sin_o
         normal[i, 1] = sign * cos_o
-        if count >= min_neighbours and linearity >= min_linearity:
+        if count[i] >= min_neighbours and linearity >= min_linearity:
             weight[i] = min(linearity, 1.0)
     return direction, normal, weight, run
 
@@ -188,7 +230,7 @@ def soft_histograms(values, period, bins, weights):
     return hist, non_finite
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _add_soft(hist, row, position, w, bins):
     """Split weight ``w`` at ``position`` (in bins, any real) between its two nearest bins."""
     lower = math.floor(position)
@@ -243,7 +285,7 @@ def axis_histograms(points, normals, weights, onto, turn, across, period, bins):
     return hist, support
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _prior_score(value, deviation, sigma):
     """A correlation value weighed by the prior's Gaussian (to choose a peak, not to place it)."""
     if not math.isfinite(sigma):
@@ -307,8 +349,28 @@ def translation_peaks(curves, shifts, expected, window, half_width, sigma):
 
 
 @njit(cache=True, nogil=True)
-def _nearest_in_bearing(px, py, bearings, closed):
-    """Index of the beam of ``bearings`` (increasing) nearest in bearing to the point."""
+def _first_at_or_after(beam_index):
+    """Per beam ``k`` of a grid, the first point whose beam index is ``k`` or more (the number of
+    points past the last one), shape (beam_index[-1] + 2,)."""
+    m = beam_index.size
+    size = (beam_index[m - 1] + 2) if m else 1
+    first = np.empty(size, dtype=np.int64)
+    j = 0
+    for k in range(size):
+        while j < m and beam_index[j] < k:
+            j += 1
+        first[k] = j
+    return first
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _nearest_in_bearing(px, py, bearings, closed, first_at, start, step):
+    """Index of the beam of ``bearings`` (increasing) nearest in bearing to the point.
+
+    With the beams on an even grid (``step`` finite; ``first_at`` from
+    :func:`_first_at_or_after`, ``start`` the grid's first angle) the search is a look-up;
+    otherwise a binary search. Both find the same beam.
+    """
     m = bearings.size
     b = math.atan2(py, px)
     if closed:  # into [bearings[0], bearings[0] + 2 pi)
@@ -316,7 +378,16 @@ def _nearest_in_bearing(px, py, bearings, closed):
             b += TWO_PI
         if b >= bearings[0] + TWO_PI:
             b -= TWO_PI
-    slot = np.searchsorted(bearings, b)
+    if math.isfinite(step):
+        # The first bearing >= b, as searchsorted finds it: the look-up lands on it or next to it.
+        k = min(max(math.ceil((b - start) / step), 0), first_at.size - 1)
+        slot = first_at[k]
+        while slot > 0 and bearings[slot - 1] >= b:
+            slot -= 1
+        while slot < m and bearings[slot] < b:
+            slot += 1
+    else:
+        slot = np.searchsorted(bearings, b)
     if slot < m:
         above, above_index = bearings[slot], slot
     elif closed:
@@ -359,17 +430,22 @@ def _solve_damped(h, g, damping):
 def point_to_line_refinement(
     source,
     source_normal,
+    source_weight,
+    max_points,
     target,
     target_normal,
     target_weight,
     bearings,
     closed,
+    beam_index,
+    beam_start,
+    beam_step,
     seed,
     iterations,
     gate,
     min_gate,
     cos_normal,
-    min_inliers,
+    min_inlier_share,
 ):
     """Gauss–Newton on the distances of the moved ``source`` points to ``target``'s local lines.
 
@@ -381,22 +457,35 @@ def point_to_line_refinement(
 
     Parameters
     ----------
-    source, source_normal : numpy.ndarray, shape (n, 2)
+    source, source_normal : numpy.ndarray, shape (p, 2)
         Current points and their unit normals, sensor frame.
+    source_weight : numpy.ndarray, shape (p,)
+        The points with a positive weight (those on lines) are used, an even subsample of
+        ``n <= max_points`` of them.
+    max_points : int
     target, target_normal : numpy.ndarray, shape (m, 2)
     target_weight : numpy.ndarray, shape (m,)
     bearings : numpy.ndarray, shape (m,)
         Beam angles of the target points, increasing.
     closed : bool
         The target scan covers the full circle (bearings wrap round).
+    beam_index : numpy.ndarray of int64, shape (m,)
+    beam_start, beam_step : float
+        The target points' beams on the scan's grid (``beam_step`` NaN when the beams are not
+        evenly spaced), see :class:`.features.LocalGeometry`.
     seed : numpy.ndarray, shape (3,)
         Starting pose (x, y, psi).
+
+    min_inlier_share : float
+        Fewest correspondences for a match, as a share of the ``n`` points (at least 10).
 
     Returns
     -------
     status : int
-        ``REFINE_CONVERGED``, ``REFINE_TOO_FEW`` (fewer than ``min_inliers`` correspondences),
+        ``REFINE_CONVERGED``, ``REFINE_TOO_FEW`` (too few correspondences),
         ``REFINE_NOT_CONVERGED`` or ``REFINE_SINGULAR``.
+    n : int
+        The source points used.
     pose : numpy.ndarray, shape (3,)
     history : numpy.ndarray, shape (k, 3)
         The pose after each iteration.
@@ -413,11 +502,16 @@ def point_to_line_refinement(
     total : float
         Summed robust weight.
     robust : numpy.ndarray, shape (n,)
-        Robust weight per source point (0 for no correspondence).
+        Robust weight per used source point (0 for no correspondence).
     matched_normal : numpy.ndarray, shape (n, 2)
-        Normal of each source point's target line.
+        Normal of each used source point's target line.
     """
-    n = source.shape[0]
+    on_lines = np.flatnonzero(source_weight > 0)
+    stride = max(1, -(-on_lines.size // max_points))
+    used = on_lines[::stride]
+    n = used.size
+    min_inliers = max(10.0, min_inlier_share * n)
+    first_at = _first_at_or_after(beam_index)
     pose = seed.copy()
     history = np.empty((iterations, 3))
     hessian = np.zeros((3, 3))
@@ -440,16 +534,17 @@ def point_to_line_refinement(
         n_ok = 0
         abs_sum = 0.0
         for k in range(n):
-            qx[k] = c * source[k, 0] - s * source[k, 1]
-            qy[k] = s * source[k, 0] + c * source[k, 1]
+            i = used[k]
+            qx[k] = c * source[i, 0] - s * source[i, 1]
+            qy[k] = s * source[i, 0] + c * source[i, 1]
             mx, my = qx[k] + pose[0], qy[k] + pose[1]
             if moved:
-                j = _nearest_in_bearing(mx, my, bearings, closed)
+                j = _nearest_in_bearing(mx, my, bearings, closed, first_at, beam_start, beam_step)
                 match[k] = j
                 nx, ny = target_normal[j, 0], target_normal[j, 1]
                 matched_normal[k, 0], matched_normal[k, 1] = nx, ny
-                snx = c * source_normal[k, 0] - s * source_normal[k, 1]
-                sny = s * source_normal[k, 0] + c * source_normal[k, 1]
+                snx = c * source_normal[i, 0] - s * source_normal[i, 1]
+                sny = s * source_normal[i, 0] + c * source_normal[i, 1]
                 candidate[k] = target_weight[j] > 0 and abs(nx * snx + ny * sny) >= cos_normal
             j = match[k]
             dx, dy = mx - target[j, 0], my - target[j, 1]
@@ -508,6 +603,7 @@ def point_to_line_refinement(
         sigma2 = weighted_square / max(total, 1e-12)
     return (
         status,
+        n,
         pose,
         history[:done].copy(),
         hessian,
