@@ -429,11 +429,13 @@ def test_refinement_reports_normal_equations_without_a_rotation_as_singular():
         points,
         normals,
         np.ones(len(points)),
+        bearings,
         1000,
         points,
         normals,
         np.ones(len(points)),
         bearings,
+        normals,
         True,
         np.arange(len(points)),
         bearings[0],
@@ -451,7 +453,7 @@ def test_refinement_reports_normal_equations_without_a_rotation_as_singular():
 
 
 @pytest.mark.parametrize("closed", [True, False])
-def test_bearing_lookup_on_the_beam_grid_finds_the_binary_searchs_beam(closed):
+def test_bearing_lookup_on_the_grid_and_the_walk_find_the_binary_searchs_beam(closed):
     from ladar_core.matchers import kernels
 
     rng = np.random.default_rng(7)
@@ -468,8 +470,23 @@ def test_bearing_lookup_on_the_beam_grid_finds_the_binary_searchs_beam(closed):
         bearings - 0.5 * step,
         start + step * np.arange(n),
     ]
+    beam_unit = np.c_[np.cos(bearings), np.sin(bearings)]
     for b in probes:
-        px, py = np.cos(b), np.sin(b)
-        looked_up = kernels._nearest_in_bearing(px, py, bearings, closed, first_at, start, step)
-        searched = kernels._nearest_in_bearing(px, py, bearings, closed, first_at, start, np.nan)
+        b = float(np.angle(np.exp(1j * b)))  # as the refinement wraps them
+        looked_up = kernels._nearest_in_bearing(b, bearings, closed, first_at, start, step)
+        searched = kernels._nearest_in_bearing(b, bearings, closed, first_at, start, np.nan)
         assert looked_up == searched
+
+        # Walking from a few beams off on the same side finds the same beam by its cosine (or,
+        # half-way between two beams, the other one as near).
+        def off(j, b=b):
+            return abs(np.angle(np.exp(1j * (bearings[j] - b))))
+
+        for offset in (-3, 0, 4):
+            begin = looked_up + offset
+            begin = begin % len(bearings) if closed else min(max(begin, 0), len(bearings) - 1)
+            walked = kernels._walk_to_nearest(
+                3 * np.cos(b), 3 * np.sin(b), begin, beam_unit, closed
+            )
+            if closed or abs(b) <= np.pi / 2:
+                assert off(walked) == pytest.approx(off(looked_up), abs=1e-12), (b, offset)

@@ -138,9 +138,6 @@ def unique_argmax(values) -> tuple[int, int]:
 
 
 def parabolic_offset(left: float, centre: float, right: float) -> float:
-    """Sub-bin offset in [-0.5, 0.5] of the vertex of the parabola through three samples."""
-    left, centre, right = float(left), float(centre), float(right)
-    denom = left - 2.0 * centre + right
-    if not denom < 0:
-        return 0.0
-    return min(0.5, max(-0.5, 0.5 * (left - right) / denom))
+    """Sub-bin offset in [-0.5, 0.5] of the vertex of the parabola through three samples (0
+    when they are not convex down)."""
+    return kernels.parabolic_offset(float(left), float(centre), float(right))

@@ -47,6 +47,8 @@ class LocalGeometry:
         First beam angle of the scan and the angle between its beams, radians, when they are
         evenly spaced (``beam_step`` NaN when not): the points' bearings are then on that grid,
         and a bearing's nearest points are found without a search.
+    beam_unit : numpy.ndarray, shape (m, 2)
+        Unit vector of each point's beam.
     """
 
     points: np.ndarray
@@ -59,6 +61,7 @@ class LocalGeometry:
     beam_index: np.ndarray
     beam_start: float
     beam_step: float
+    beam_unit: np.ndarray
 
 
 def split_runs(points: np.ndarray, bearings: np.ndarray, *, gap_factor: float, min_gap: float):
@@ -141,7 +144,7 @@ def local_geometry(
         if not (math.isfinite(value) and value > 0):
             raise ValueError(f"Expected a positive {name}, got {value!r}")
     cos, sin = beam_directions(scan.angles)
-    pts, ranges, bearings, beam_index = kernels.valid_points(
+    pts, ranges, bearings, beam_index, beam_unit = kernels.valid_points(
         scan.ranges, cos, sin, scan.angles, scan.valid
     )
     if points is not None:
@@ -174,4 +177,5 @@ def local_geometry(
         beam_index,
         float(scan.angles[0]) if len(scan) else math.nan,
         scan.even_step,
+        beam_unit,
     )

@@ -38,7 +38,7 @@ from ..frames import wrap_angle
 from ..scan import Scan
 from . import kernels
 from .base import Matcher, MatchResult, MotionPrior, configured
-from .correlation import gaussian_spectrum, parabolic_offset, soft_circular_histogram
+from .correlation import gaussian_spectrum
 from .features import LocalGeometry, local_geometry
 
 __all__ = ["HistogramConfig", "HistogramMatcher"]
@@ -216,10 +216,8 @@ class HistogramMatcher(Matcher):
             min_linearity=cfg.min_linearity,
             points=points,
         )
-        hist = soft_circular_histogram(
-            geometry.direction, TWO_PI, self._angle_bins, geometry.weight
-        )
-        return _Prepared(geometry, np.fft.rfft(hist), float(geometry.weight.sum()))
+        spectrum = kernels.angle_spectrum(geometry.direction, geometry.weight, self._angle_bins)
+        return _Prepared(geometry, spectrum, float(geometry.weight.sum()))
 
     def match_points(self, reference: Scan, current: Scan, prior: MotionPrior | None):
         cfg = self.config
@@ -294,31 +292,31 @@ class HistogramMatcher(Matcher):
         cfg = self.config
         n = self._angle_bins
         bin_width = TWO_PI / n
-        spectrum = ref.angle_spectrum * np.conj(cur.angle_spectrum) * self._angle_kernel
-        curve = np.fft.irfft(spectrum, n)
         reach = min(int(half_width / bin_width), n // 2)
         lobe = round(math.radians(4.0 * cfg.angle_smoothing_deg + 1.0) / bin_width)
-        k, second = kernels.rotation_peak(
-            curve, round(centre / bin_width) - reach, reach, bin_width, sigma, lobe
+        curve, k, offset, second = kernels.rotation_search(
+            ref.angle_spectrum,
+            cur.angle_spectrum,
+            self._angle_kernel,
+            n,
+            round(centre / bin_width) - reach,
+            reach,
+            bin_width,
+            sigma,
+            lobe,
         )
         peak = float(curve[k])
         if not peak > 1e-9 * max(ref.support, 1.0):
             return None, curve, 0.0
-        offset = parabolic_offset(curve[(k - 1) % n], peak, curve[(k + 1) % n])
         psi = wrap_angle((k + offset) * bin_width)
         distinctness = min(1.0, max(0.0, 1.0 - max(second, 0.0) / peak))
         return psi, curve, distinctness
 
     def _main_direction(self, ref: _Prepared) -> float:
         """Main wall direction alpha of the reference, radians in [-pi/4, pi/4)."""
-        # The histogram folded onto 90 deg (its four quarters summed) has as its spectrum every
-        # fourth frequency of the whole histogram's.
-        n = self._angle_bins // 4
-        spectrum = ref.angle_spectrum[::4] * self._fold_kernel
-        smooth = np.fft.irfft(spectrum, n)
-        k = int(np.argmax(smooth))
-        offset = parabolic_offset(smooth[(k - 1) % n], smooth[k], smooth[(k + 1) % n])
-        alpha = (k + offset) * (math.pi / 2) / n
+        quarter = self._angle_bins // 4
+        peak = kernels.folded_peak(ref.angle_spectrum, self._fold_kernel, quarter)
+        alpha = peak * (math.pi / 2) / quarter
         return alpha - math.pi / 2 if alpha >= math.pi / 4 else alpha
 
     def _reference_side(self, ref: _Prepared) -> _ReferenceSide:
@@ -328,58 +326,59 @@ class HistogramMatcher(Matcher):
             alpha = self._main_direction(ref)
             ca, sa = math.cos(alpha), math.sin(alpha)
             axes = np.array([[ca, sa], [-sa, ca]])
-            histograms, support = self._axis_histograms(ref.geometry, axes, -alpha)
-            spectra = np.fft.rfft(histograms, axis=1)
+            geometry = ref.geometry
+            histograms, support, spectra = kernels.axis_spectra(
+                geometry.points,
+                geometry.normal,
+                geometry.weight,
+                axes,
+                -alpha,
+                self._across,
+                self.config.window,
+                self._distance_bins,
+            )
             side = _ReferenceSide(alpha, axes, support, histograms, spectra)
             ref.as_reference["side"] = side
         return side
 
-    def _axis_histograms(self, geometry: LocalGeometry, onto: np.ndarray, turn: float):
-        """Distance histograms, shape (2, bins), of the points projected on the rows of ``onto``
-        (the main direction u, and v across it), and their summed weights, shape (2,).
+    def _translation(self, side: _ReferenceSide, cur, psi, prior_xy, half_width, sigma):
+        """Translation along the main direction (u) and across it (v), both axes at once.
 
         Each axis takes only the points whose wall runs across it: a wall across u runs along v,
-        so its direction turned by ``turn`` has a large ``|sin|``; across v, a large ``|cos|``.
+        so its direction turned onto the reference's axes has a large ``|sin|``; across v, a
+        large ``|cos|``.
         """
-        return kernels.axis_histograms(
-            geometry.points,
-            geometry.normal,
-            geometry.weight,
-            onto,
-            turn,
-            self._across,
-            self.config.window,
-            self._distance_bins,
-        )
-
-    def _translation(self, side: _ReferenceSide, cur, psi, prior_xy, half_width, sigma):
-        """Translation along the main direction (u) and across it (v), both axes at once."""
         cfg = self.config
         c, s = math.cos(psi), math.sin(psi)
         # The current points turned by psi, then onto the reference's main axes.
         onto_axes = side.axes @ np.array([[c, -s], [s, c]])
-        h_cur, cur_support = self._axis_histograms(cur.geometry, onto_axes, psi - side.alpha)
-        n = self._distance_bins
-        spectrum = side.spectra * np.conj(np.fft.rfft(h_cur, axis=1))
-        curves = np.fft.irfft(spectrum * self._distance_kernel, n, axis=1)
-        support = np.minimum(side.support, cur_support)
         expected = side.axes @ prior_xy
-        best, deviation = kernels.translation_peaks(
-            curves, self._shifts, expected, cfg.window, half_width, sigma
+        geometry = cur.geometry
+        h_cur, cur_support, curves, deviation = kernels.translation_search(
+            side.spectra,
+            geometry.points,
+            geometry.normal,
+            geometry.weight,
+            onto_axes,
+            psi - side.alpha,
+            self._across,
+            cfg.window,
+            self._distance_bins,
+            self._distance_kernel,
+            self._shifts,
+            expected,
+            half_width,
+            sigma,
         )
-        aligned = np.zeros(2)
-        info: dict = {"degenerate_aligned": [False, False]}
+        support = np.minimum(side.support, cur_support)
+        degenerate = support < cfg.min_axis_support
+        # A degenerate axis keeps the prior's value.
+        aligned = np.where(degenerate, expected, expected + deviation)
+        info: dict = {"degenerate_aligned": degenerate.tolist()}
         for i, label in enumerate("uv"):
             info[f"{label}_histograms"] = (side.histograms[i], h_cur[i])
             info[f"{label}_correlation"] = curves[i]
             info[f"{label}_support"] = float(support[i])
-            if support[i] < cfg.min_axis_support:
-                info["degenerate_aligned"][i] = True
-                aligned[i] = expected[i]
-                continue
-            k, curve = int(best[i]), curves[i]
-            offset = parabolic_offset(curve[(k - 1) % n], curve[k], curve[(k + 1) % n])
-            aligned[i] = expected[i] + deviation[i] + offset * cfg.distance_bin
         info["aligned_translation"] = aligned
         translation = side.axes.T @ aligned
         return translation, info
@@ -391,11 +390,13 @@ class HistogramMatcher(Matcher):
             geo_c.points,
             geo_c.normal,
             geo_c.weight,
+            geo_c.bearings,
             cfg.refine_max_points,
             geo_r.points,
             geo_r.normal,
             geo_r.weight,
             geo_r.bearings,
+            geo_r.beam_unit,
             geo_r.closed,
             geo_r.beam_index,
             geo_r.beam_start,

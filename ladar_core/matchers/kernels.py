@@ -2,8 +2,9 @@
 
 Each function here is one step of the method that numpy could only express as many whole-array
 passes (tens of calls of a few microseconds each on 720 points): the local line fits, the soft
-histograms, the search for correlation peaks and the point-to-line Gauss–Newton loop. Compiled,
-each is one pass over the points.
+histograms, the correlations and the search for their peaks, and the point-to-line Gauss–Newton
+loop. Compiled, each is one pass over the points; the FFTs inside them are numpy.fft's, made
+available to compiled code by rocket-fft (the same DUCC0 transforms as scipy.fft).
 The callers in :mod:`.features`, :mod:`.correlation` and :mod:`.histogram` check their inputs and
 give the results their meaning; these functions take float64 arrays of the documented shapes and
 do not check them (numba does not check indices either).
@@ -21,13 +22,19 @@ __all__ = [
     "REFINE_NOT_CONVERGED",
     "REFINE_SINGULAR",
     "REFINE_TOO_FEW",
+    "angle_spectrum",
     "axis_histograms",
+    "axis_spectra",
+    "folded_peak",
     "line_fits",
+    "parabolic_offset",
     "point_to_line_refinement",
     "rotation_peak",
+    "rotation_search",
     "soft_histograms",
     "stretches",
     "translation_peaks",
+    "translation_search",
     "valid_points",
 ]
 
@@ -84,11 +91,13 @@ def valid_points(ranges, cos, sin, angles, valid):
     points : numpy.ndarray, shape (m, 2)
     valid_ranges, bearings : numpy.ndarray, shape (m,)
     beam_index : numpy.ndarray of int64, shape (m,)
+    beam_unit : numpy.ndarray, shape (m, 2)
+        Unit vector of each point's beam.
     """
     m = 0
     for i in range(valid.size):
         m += 1 if valid[i] else 0
-    points = np.empty((m, 2))
+    points, beam_unit = np.empty((m, 2)), np.empty((m, 2))
     valid_ranges, bearings = np.empty(m), np.empty(m)
     beam_index = np.empty(m, dtype=np.int64)
     k = 0
@@ -96,9 +105,10 @@ def valid_points(ranges, cos, sin, angles, valid):
         if valid[i]:
             r = ranges[i]
             points[k, 0], points[k, 1] = r * cos[i], r * sin[i]
+            beam_unit[k, 0], beam_unit[k, 1] = cos[i], sin[i]
             valid_ranges[k], bearings[k], beam_index[k] = r, angles[i], i
             k += 1
-    return points, valid_ranges, bearings, beam_index
+    return points, valid_ranges, bearings, beam_index, beam_unit
 
 
 @njit(cache=True, nogil=True)
@@ -242,6 +252,96 @@ def _add_soft(hist, row, position, w, bins):
     hist[row, k + 1 if k + 1 < bins else 0] += upper_weight
 
 
+@njit(cache=True, nogil=True, inline="always")
+def parabolic_offset(left, centre, right):
+    """Sub-bin offset in [-0.5, 0.5] of the vertex of the parabola through three samples (0
+    when they are not convex down)."""
+    denom = left - 2.0 * centre + right
+    if not denom < 0:
+        return 0.0
+    return min(0.5, max(-0.5, 0.5 * (left - right) / denom))
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _peak_offset(curve, k):
+    """:func:`parabolic_offset` about bin ``k`` of a circular curve."""
+    n = curve.size
+    return parabolic_offset(curve[(k - 1) % n], curve[k], curve[(k + 1) % n])
+
+
+@njit(cache=True, nogil=True)
+def angle_spectrum(direction, weight, bins):
+    """Real FFT of the soft histogram of directions (radians, modulo 2 pi) into ``bins`` bins.
+
+    Parameters
+    ----------
+    direction, weight : numpy.ndarray, shape (m,)
+        Points of weight 0, or with a direction that is not finite, are left out.
+    bins : int
+
+    Returns
+    -------
+    numpy.ndarray of complex128, shape (bins // 2 + 1,)
+    """
+    hist = np.zeros((1, bins))
+    scale = bins / TWO_PI
+    for i in range(direction.size):
+        w = weight[i]
+        if w > 0.0 and math.isfinite(direction[i]):
+            _add_soft(hist, 0, direction[i] * scale, w, bins)
+    return np.fft.rfft(hist[0])
+
+
+@njit(cache=True, nogil=True)
+def rotation_search(reference, current, smoothing, bins, start, reach, bin_width, sigma, lobe):
+    """The smoothed circular correlation of two direction histograms from their spectra, and
+    its peak within the window (see :func:`rotation_peak`).
+
+    Parameters
+    ----------
+    reference, current : numpy.ndarray of complex128, shape (bins // 2 + 1,)
+        Spectra of the two histograms (:func:`angle_spectrum`).
+    smoothing : numpy.ndarray, shape (bins // 2 + 1,)
+        Spectrum of the smoothing kernel.
+
+    Returns
+    -------
+    curve : numpy.ndarray, shape (bins,)
+        ``curve[k]``: the correlation at a turn of ``k`` bins.
+    k : int
+    offset : float
+        Sub-bin offset of the peak.
+    second : float
+    """
+    curve = np.fft.irfft(reference * np.conj(current) * smoothing, bins)
+    k, second = rotation_peak(curve, start, reach, bin_width, sigma, lobe)
+    return curve, k, _peak_offset(curve, k), second
+
+
+@njit(cache=True, nogil=True)
+def folded_peak(spectrum, smoothing, quarter):
+    """The peak of a direction histogram folded onto a quarter turn and smoothed, bins.
+
+    The folded histogram (its four quarters summed) has as its spectrum every fourth frequency
+    of the whole histogram's ``spectrum``.
+
+    Parameters
+    ----------
+    spectrum : numpy.ndarray of complex128, shape (4 * quarter // 2 + 1,)
+    smoothing : numpy.ndarray, shape (quarter // 2 + 1,)
+    quarter : int
+        Bins in a quarter turn.
+
+    Returns
+    -------
+    float
+        Position of the peak in ``[-0.5, quarter + 0.5]``, bins.
+    """
+    smooth = np.fft.irfft(spectrum[::4] * smoothing, quarter)
+    k = int(np.argmax(smooth))
+    return k + _peak_offset(smooth, k)
+
+
 @njit(cache=True, nogil=True)
 def axis_histograms(points, normals, weights, onto, turn, across, period, bins):
     """Soft distance histograms of the points along two axes, each from the points whose wall
@@ -349,6 +449,66 @@ def translation_peaks(curves, shifts, expected, window, half_width, sigma):
 
 
 @njit(cache=True, nogil=True)
+def axis_spectra(points, normals, weights, onto, turn, across, period, bins):
+    """:func:`axis_histograms` and their real FFTs, shape (2, bins // 2 + 1)."""
+    hist, support = axis_histograms(points, normals, weights, onto, turn, across, period, bins)
+    return hist, support, np.fft.rfft(hist, axis=1)
+
+
+@njit(cache=True, nogil=True)
+def translation_search(
+    reference,
+    points,
+    normals,
+    weights,
+    onto,
+    turn,
+    across,
+    window,
+    bins,
+    smoothing,
+    shifts,
+    expected,
+    half_width,
+    sigma,
+):
+    """The current scan's distance histograms along two axes, their smoothed correlations with
+    the reference's, and each correlation's peak near the expected shift.
+
+    Parameters
+    ----------
+    reference : numpy.ndarray of complex128, shape (2, bins // 2 + 1)
+        Spectra of the reference's histograms (:func:`axis_spectra`).
+    points, normals, weights, onto, turn, across
+        The current scan, as for :func:`axis_histograms`.
+    window : float
+        Period of the histograms, metres.
+    bins : int
+    smoothing : numpy.ndarray, shape (bins // 2 + 1,)
+    shifts, expected, half_width, sigma
+        As for :func:`translation_peaks`.
+
+    Returns
+    -------
+    hist : numpy.ndarray, shape (2, bins)
+    support : numpy.ndarray, shape (2,)
+    curves : numpy.ndarray, shape (2, bins)
+    deviation : numpy.ndarray, shape (2,)
+        Each peak's shift from the expected one, metres, sub-bin.
+    """
+    hist, support = axis_histograms(points, normals, weights, onto, turn, across, window, bins)
+    spectra = reference * np.conj(np.fft.rfft(hist, axis=1))
+    for r in range(2):
+        spectra[r] *= smoothing
+    curves = np.fft.irfft(spectra, bins, axis=1)
+    best, deviation = translation_peaks(curves, shifts, expected, window, half_width, sigma)
+    bin_width = window / bins
+    for r in range(2):
+        deviation[r] += _peak_offset(curves[r], best[r]) * bin_width
+    return hist, support, curves, deviation
+
+
+@njit(cache=True, nogil=True)
 def _first_at_or_after(beam_index):
     """Per beam ``k`` of a grid, the first point whose beam index is ``k`` or more (the number of
     points past the last one), shape (beam_index[-1] + 2,)."""
@@ -364,15 +524,14 @@ def _first_at_or_after(beam_index):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _nearest_in_bearing(px, py, bearings, closed, first_at, start, step):
-    """Index of the beam of ``bearings`` (increasing) nearest in bearing to the point.
+def _nearest_in_bearing(b, bearings, closed, first_at, start, step):
+    """Index of the beam of ``bearings`` (increasing) nearest to the bearing ``b`` (radians).
 
     With the beams on an even grid (``step`` finite; ``first_at`` from
     :func:`_first_at_or_after`, ``start`` the grid's first angle) the search is a look-up;
     otherwise a binary search. Both find the same beam.
     """
     m = bearings.size
-    b = math.atan2(py, px)
     if closed:  # into [bearings[0], bearings[0] + 2 pi)
         if b < bearings[0]:
             b += TWO_PI
@@ -403,6 +562,40 @@ def _nearest_in_bearing(px, py, bearings, closed, first_at, start, step):
     return above_index if above - b < b - below else below_index
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _walk_to_nearest(px, py, j, beam_unit, closed):
+    """From beam ``j``, the neighbouring beams (unit vectors ``beam_unit``, in beam order) nearer
+    in bearing to the point, followed while they are nearer: the nearest beam when the start is
+    on the point's side of the scan (the cosine of the angle to the point has one maximum along
+    the beams)."""
+    m = beam_unit.shape[0]
+    best = px * beam_unit[j, 0] + py * beam_unit[j, 1]
+    start = j
+    while True:  # up
+        k = j + 1
+        if k == m:
+            if not closed:
+                break
+            k = 0
+        value = px * beam_unit[k, 0] + py * beam_unit[k, 1]
+        if not value > best:
+            break
+        j, best = k, value
+    if j != start:
+        return j
+    while True:  # down
+        k = j - 1
+        if k < 0:
+            if not closed:
+                break
+            k = m - 1
+        value = px * beam_unit[k, 0] + py * beam_unit[k, 1]
+        if not value > best:
+            break
+        j, best = k, value
+    return j
+
+
 @njit(cache=True, nogil=True)
 def _solve_damped(h, g, damping):
     """``-(h + damping * diag(1, 1, 0))^-1 g`` for a symmetric 3 x 3 ``h`` by Cramer's rule on
@@ -431,11 +624,13 @@ def point_to_line_refinement(
     source,
     source_normal,
     source_weight,
+    source_bearings,
     max_points,
     target,
     target_normal,
     target_weight,
     bearings,
+    beam_unit,
     closed,
     beam_index,
     beam_start,
@@ -449,8 +644,10 @@ def point_to_line_refinement(
 ):
     """Gauss–Newton on the distances of the moved ``source`` points to ``target``'s local lines.
 
-    Correspondences are by bearing (the target beam nearest in bearing to the moved point), kept
-    while the pose stays within 5 mm and 1 mrad of where they were found; a correspondence counts
+    Correspondences are by bearing (the target beam nearest in bearing to the moved point:
+    found from the beam the source point's bearing turned by the seed falls on, then from the
+    last correspondence), kept while the pose stays within 5 mm and 1 mrad of where they were
+    found; a correspondence counts
     when its lines agree within ``acos(cos_normal)`` and it lies within the gate, which shrinks
     with the residuals to ``min_gate``. Residuals are weighed by the target's linearity and a
     Cauchy function of 3 robust scales.
@@ -462,11 +659,15 @@ def point_to_line_refinement(
     source_weight : numpy.ndarray, shape (p,)
         The points with a positive weight (those on lines) are used, an even subsample of
         ``n <= max_points`` of them.
+    source_bearings : numpy.ndarray, shape (p,)
+        Their beam angles, radians (where the search for a correspondence starts).
     max_points : int
     target, target_normal : numpy.ndarray, shape (m, 2)
     target_weight : numpy.ndarray, shape (m,)
     bearings : numpy.ndarray, shape (m,)
         Beam angles of the target points, increasing.
+    beam_unit : numpy.ndarray, shape (m, 2)
+        Unit vectors of those beams.
     closed : bool
         The target scan covers the full circle (bearings wrap round).
     beam_index : numpy.ndarray of int64, shape (m,)
@@ -524,6 +725,7 @@ def point_to_line_refinement(
     n_ok, last_step, total, sigma2 = 0, math.nan, 0.0, 0.0
     status = REFINE_NOT_CONVERGED
     done = 0
+    searched = False
     for _ in range(iterations):
         c, s = math.cos(pose[2]), math.sin(pose[2])
         moved = not (
@@ -539,7 +741,13 @@ def point_to_line_refinement(
             qy[k] = s * source[i, 0] + c * source[i, 1]
             mx, my = qx[k] + pose[0], qy[k] + pose[1]
             if moved:
-                j = _nearest_in_bearing(mx, my, bearings, closed, first_at, beam_start, beam_step)
+                if searched:
+                    j = match[k]
+                else:
+                    b = source_bearings[i] + pose[2]
+                    b = (b + math.pi) % TWO_PI - math.pi
+                    j = _nearest_in_bearing(b, bearings, closed, first_at, beam_start, beam_step)
+                j = _walk_to_nearest(mx, my, j, beam_unit, closed)
                 match[k] = j
                 nx, ny = target_normal[j, 0], target_normal[j, 1]
                 matched_normal[k, 0], matched_normal[k, 1] = nx, ny
@@ -555,6 +763,7 @@ def point_to_line_refinement(
                 abs_sum += abs(residual[k])
             else:
                 robust[k] = 0.0
+        searched = searched or moved
         if n_ok < min_inliers:
             status = REFINE_TOO_FEW
             break
