@@ -645,9 +645,9 @@ def point_to_line_refinement(
     """Gauss–Newton on the distances of the moved ``source`` points to ``target``'s local lines.
 
     Correspondences are by bearing (the target beam nearest in bearing to the moved point:
-    found from the beam the source point's bearing turned by the seed falls on, then from the
-    last correspondence), kept while the pose stays within 5 mm and 1 mrad of where they were
-    found; a correspondence counts
+    walked to from the previous point's beam, the first point's from the beam its bearing turned
+    by the seed falls on, and later from the last correspondence), kept while the pose stays
+    within 5 mm and 1 mrad of where they were found; a correspondence counts
     when its lines agree within ``acos(cos_normal)`` and it lies within the gate, which shrinks
     with the residuals to ``min_gate``. Residuals are weighed by the target's linearity and a
     Cauchy function of 3 robust scales.
@@ -743,6 +743,8 @@ def point_to_line_refinement(
             if moved:
                 if searched:
                     j = match[k]
+                elif k > 0:
+                    j = match[k - 1]  # the previous point's beam, a beam or two away
                 else:
                     b = source_bearings[i] + pose[2]
                     b = (b + math.pi) % TWO_PI - math.pi
