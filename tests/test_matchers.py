@@ -452,13 +452,20 @@ def test_refinement_reports_normal_equations_without_a_rotation_as_singular():
     assert history.shape == (0, 3)
 
 
-@pytest.mark.parametrize("closed", [True, False])
-def test_bearing_lookup_on_the_grid_and_the_walk_find_the_binary_searchs_beam(closed):
+@pytest.mark.parametrize(
+    ("closed", "n", "step_deg", "start"),
+    [
+        (True, 720, 0.5, -np.pi),  # a spinning scanner
+        (False, 181, 1.0, -np.pi / 2),  # a SICK LMS
+        # A spinning scanner's scan deskewed while turning: a little less than a turn, from 0.
+        (False, 710, 0.5, 0.0),
+    ],
+)
+def test_bearing_lookup_on_the_grid_and_the_walk_find_the_nearest_beam(closed, n, step_deg, start):
     from ladar_core.matchers import kernels
 
     rng = np.random.default_rng(7)
-    n, step = (720, np.radians(0.5)) if closed else (181, np.radians(1.0))
-    start = -np.pi if closed else -np.pi / 2
+    step = np.radians(step_deg)
     beam_index = np.flatnonzero(rng.random(n) > 0.3)  # gaps where beams had no return
     bearings = start + step * beam_index
     first_at = kernels._first_at_or_after(beam_index)
@@ -473,20 +480,17 @@ def test_bearing_lookup_on_the_grid_and_the_walk_find_the_binary_searchs_beam(cl
     beam_unit = np.c_[np.cos(bearings), np.sin(bearings)]
     for b in probes:
         b = float(np.angle(np.exp(1j * b)))  # as the refinement wraps them
-        looked_up = kernels._nearest_in_bearing(b, bearings, closed, first_at, start, step)
-        searched = kernels._nearest_in_bearing(b, bearings, closed, first_at, start, np.nan)
-        assert looked_up == searched
 
-        # Walking from a few beams off on the same side finds the same beam by its cosine (or,
-        # half-way between two beams, the other one as near).
         def off(j, b=b):
             return abs(np.angle(np.exp(1j * (bearings[j] - b))))
 
-        for offset in (-3, 0, 4):
-            begin = looked_up + offset
-            begin = begin % len(bearings) if closed else min(max(begin, 0), len(bearings) - 1)
-            walked = kernels._walk_to_nearest(
-                3 * np.cos(b), 3 * np.sin(b), begin, beam_unit, closed
-            )
-            if closed or abs(b) <= np.pi / 2:
-                assert off(walked) == pytest.approx(off(looked_up), abs=1e-12), (b, offset)
+        nearest = min(off(j) for j in range(len(bearings)))
+        looked_up = kernels._nearest_in_bearing(b, bearings, closed, first_at, start, step)
+        searched = kernels._nearest_in_bearing(b, bearings, closed, first_at, start, np.nan)
+        assert looked_up == searched
+        assert off(looked_up) == pytest.approx(nearest, abs=1e-12)
+        # Walking round the beams from anywhere finds one as near (the same beam, or half-way
+        # between two, the other).
+        for begin in (looked_up, (looked_up + 5) % len(bearings), int(rng.integers(len(bearings)))):
+            walked = kernels._walk_to_nearest(3 * np.cos(b), 3 * np.sin(b), begin, beam_unit)
+            assert off(walked) == pytest.approx(nearest, abs=1e-12), (b, begin)

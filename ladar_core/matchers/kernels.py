@@ -532,11 +532,15 @@ def _nearest_in_bearing(b, bearings, closed, first_at, start, step):
     otherwise a binary search. Both find the same beam.
     """
     m = bearings.size
-    if closed:  # into [bearings[0], bearings[0] + 2 pi)
-        if b < bearings[0]:
-            b += TWO_PI
-        if b >= bearings[0] + TWO_PI:
-            b -= TWO_PI
+    # The bearing among the beams' angles: into [bearings[0], bearings[0] + 2 pi) round a full
+    # turn, and within half a turn of the middle of an arc (whose angles need not lie in
+    # [-pi, pi): a spinning scanner's scan deskewed while turning spans a little less than a
+    # turn, from wherever its first beam was).
+    low = bearings[0] if closed else 0.5 * (bearings[0] + bearings[m - 1]) - math.pi
+    while b < low:
+        b += TWO_PI
+    while b >= low + TWO_PI:
+        b -= TWO_PI
     if math.isfinite(step):
         # The first bearing >= b, as searchsorted finds it: the look-up lands on it or next to it.
         k = min(max(math.ceil((b - start) / step), 0), first_at.size - 1)
@@ -563,20 +567,19 @@ def _nearest_in_bearing(b, bearings, closed, first_at, start, step):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _walk_to_nearest(px, py, j, beam_unit, closed):
-    """From beam ``j``, the neighbouring beams (unit vectors ``beam_unit``, in beam order) nearer
-    in bearing to the point, followed while they are nearer: the nearest beam when the start is
-    on the point's side of the scan (the cosine of the angle to the point has one maximum along
-    the beams)."""
+def _walk_to_nearest(px, py, j, beam_unit):
+    """From beam ``j``, the neighbouring beams (unit vectors ``beam_unit``, in increasing bearing)
+    nearer in bearing to the point, followed while they are nearer: the nearest beam.
+
+    The beams are taken round the circle (the last one followed by the first, across the gap of
+    a scan of less than a turn): the cosine of the angle to the point then has one maximum along
+    them, so the walk finds it from any start, in as many steps as the start is beams away.
+    """
     m = beam_unit.shape[0]
     best = px * beam_unit[j, 0] + py * beam_unit[j, 1]
     start = j
     while True:  # up
-        k = j + 1
-        if k == m:
-            if not closed:
-                break
-            k = 0
+        k = j + 1 if j + 1 < m else 0
         value = px * beam_unit[k, 0] + py * beam_unit[k, 1]
         if not value > best:
             break
@@ -584,11 +587,7 @@ def _walk_to_nearest(px, py, j, beam_unit, closed):
     if j != start:
         return j
     while True:  # down
-        k = j - 1
-        if k < 0:
-            if not closed:
-                break
-            k = m - 1
+        k = j - 1 if j > 0 else m - 1
         value = px * beam_unit[k, 0] + py * beam_unit[k, 1]
         if not value > best:
             break
@@ -749,7 +748,7 @@ def point_to_line_refinement(
                     b = source_bearings[i] + pose[2]
                     b = (b + math.pi) % TWO_PI - math.pi
                     j = _nearest_in_bearing(b, bearings, closed, first_at, beam_start, beam_step)
-                j = _walk_to_nearest(mx, my, j, beam_unit, closed)
+                j = _walk_to_nearest(mx, my, j, beam_unit)
                 match[k] = j
                 nx, ny = target_normal[j, 0], target_normal[j, 1]
                 matched_normal[k, 0], matched_normal[k, 1] = nx, ny
