@@ -388,9 +388,8 @@ def test_a_reference_reused_as_keyframe_gives_the_match_from_scratch():
     )
 
 
-def test_the_closed_form_3x3_solve_and_2x2_eigen_agree_with_lapack():
-    from ladar_core.matchers.histogram import _eigh_2x2
-    from ladar_core.matchers.kernels import _solve_damped
+def test_the_closed_form_3x3_solve_inverse_and_2x2_eigen_agree_with_lapack():
+    from ladar_core.matchers.kernels import _solve_damped, eigh_2x2, information_summary
 
     rng = np.random.default_rng(12)
     damping = np.diag([1.0, 1.0, 0.0])
@@ -404,12 +403,19 @@ def test_the_closed_form_3x3_solve_and_2x2_eigen_agree_with_lapack():
         np.testing.assert_allclose(
             _solve_damped(h, g, d), expected, rtol=1e-9, atol=1e-12 * abs(expected).max()
         )
-        values, vectors = _eigh_2x2(h[:2, :2])
+        values, vectors = eigh_2x2(h[0, 0], h[0, 1], h[1, 1])
         np.testing.assert_allclose(
             values, np.linalg.eigvalsh(h[:2, :2]), rtol=1e-9, atol=1e-9 * values.max()
         )
         np.testing.assert_allclose(h[:2, :2] @ vectors, vectors * values, atol=1e-9 * values.max())
         np.testing.assert_allclose(vectors.T @ vectors, np.eye(2), atol=1e-12)
+        # The translation's information with the rotation marginalised, and the inverse.
+        marginal, _, inverse = information_summary(h)
+        schur = h[:2, :2] - np.outer(h[:2, 2], h[2, :2]) / h[2, 2]
+        np.testing.assert_allclose(
+            marginal, np.linalg.eigvalsh(schur), rtol=1e-7, atol=1e-9 * abs(marginal).max()
+        )
+        np.testing.assert_allclose(inverse @ h, np.eye(3), atol=1e-6)
     # A normal matrix (positive semi-definite) without a positive diagonal, or singular once
     # scaled, has no solution: NaN, which the refinement reports as singular.
     odd = np.array([[0.0, 1.0, 0.0], [1.0, 2.0, 0.0], [0.0, 0.0, 3.0]])

@@ -426,10 +426,7 @@ class HistogramMatcher(Matcher):
             else:
                 failure = "point-to-line refinement met singular normal equations"
             return {"failure": failure, "diagnostics": {"refine_history": history}}
-        schur = hessian[:2, :2] - np.outer(hessian[:2, 2], hessian[2, :2]) / max(
-            hessian[2, 2], 1e-12
-        )
-        eigenvalues, eigenvectors = _eigh_2x2(schur)
+        eigenvalues, eigenvectors, inverse = kernels.information_summary(hessian)
         # A direction is unconstrained when its information is a negligible share of the total
         # and no correspondence faces it: the slight tilt of noisy normals along a hallway's
         # walls adds up to a little information that is noise, not a measurement.
@@ -446,7 +443,9 @@ class HistogramMatcher(Matcher):
                 degenerate[1] |= abs(vector[1]) >= 0.5
                 # Hold the unconstrained direction at the prior, not at what noise made of it.
                 pose[:2] += vector * float(vector @ (prior_pose[:2] - pose[:2]))
-        covariance = sigma2 * (np.linalg.pinv(hessian) if np.any(weak) else np.linalg.inv(hessian))
+        if np.any(weak) or not np.all(np.isfinite(inverse)):
+            inverse = np.linalg.pinv(hessian)
+        covariance = sigma2 * inverse
         for axis, flag in enumerate(degenerate):
             if flag:
                 covariance[axis, :] = np.inf
@@ -465,16 +464,6 @@ class HistogramMatcher(Matcher):
                 "direction_support": support,
             },
         )
-
-
-def _eigh_2x2(matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Eigenvalues (ascending) and unit eigenvectors (columns) of a symmetric 2 x 2 matrix, as
-    :func:`numpy.linalg.eigh` gives them (up to the vectors' signs), in closed form."""
-    (a, b), (_, c) = matrix.tolist()
-    mean, radius = 0.5 * (a + c), math.hypot(0.5 * (a - c), b)
-    theta = 0.5 * math.atan2(2.0 * b, a - c)  # direction of the larger eigenvalue
-    ct, st = math.cos(theta), math.sin(theta)
-    return np.array([mean - radius, mean + radius]), np.array([[-st, ct], [ct, st]])
 
 
 def _flags_from_aligned(degenerate_aligned, alpha: float) -> tuple[bool, bool]:

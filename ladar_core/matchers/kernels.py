@@ -25,7 +25,9 @@ __all__ = [
     "angle_spectrum",
     "axis_histograms",
     "axis_spectra",
+    "eigh_2x2",
     "folded_peak",
+    "information_summary",
     "line_fits",
     "parabolic_offset",
     "point_to_line_refinement",
@@ -616,6 +618,58 @@ def _solve_damped(h, g, damping):
     delta[1] = -de * (m01 * g0 + m11 * g1 + m12 * g2) / det
     delta[2] = -di * (m02 * g0 + m12 * g1 + m22 * g2) / det
     return delta
+
+
+@njit(cache=True, nogil=True)
+def eigh_2x2(a, b, c):
+    """Eigenvalues (ascending) and unit eigenvectors (columns) of the symmetric matrix
+    ``[[a, b], [b, c]]``, as :func:`numpy.linalg.eigh` gives them (up to the vectors' signs), in
+    closed form.
+
+    Returns
+    -------
+    values : numpy.ndarray, shape (2,)
+    vectors : numpy.ndarray, shape (2, 2)
+    """
+    mean, radius = 0.5 * (a + c), math.hypot(0.5 * (a - c), b)
+    theta = 0.5 * math.atan2(2.0 * b, a - c)  # direction of the larger eigenvalue
+    ct, st = math.cos(theta), math.sin(theta)
+    values = np.array([mean - radius, mean + radius])
+    vectors = np.array([[-st, ct], [ct, st]])
+    return values, vectors
+
+
+@njit(cache=True, nogil=True)
+def information_summary(hessian):
+    """What a pose's 3 x 3 information matrix says of its translation, and its inverse.
+
+    Returns
+    -------
+    values, vectors : numpy.ndarray, shapes (2,) and (2, 2)
+        :func:`eigh_2x2` of the translation's information with the rotation marginalised (the
+        Schur complement of the rotation block).
+    inverse : numpy.ndarray, shape (3, 3)
+        Inverse of ``hessian`` by cofactors; not finite when it is singular.
+    """
+    h = hessian
+    r = max(h[2, 2], 1e-12)
+    values, vectors = eigh_2x2(
+        h[0, 0] - h[0, 2] * h[2, 0] / r,
+        h[0, 1] - h[0, 2] * h[2, 1] / r,
+        h[1, 1] - h[1, 2] * h[2, 1] / r,
+    )
+    inverse = np.empty((3, 3))
+    inverse[0, 0] = h[1, 1] * h[2, 2] - h[1, 2] * h[2, 1]
+    inverse[0, 1] = h[0, 2] * h[2, 1] - h[0, 1] * h[2, 2]
+    inverse[0, 2] = h[0, 1] * h[1, 2] - h[0, 2] * h[1, 1]
+    inverse[1, 0] = h[1, 2] * h[2, 0] - h[1, 0] * h[2, 2]
+    inverse[1, 1] = h[0, 0] * h[2, 2] - h[0, 2] * h[2, 0]
+    inverse[1, 2] = h[0, 2] * h[1, 0] - h[0, 0] * h[1, 2]
+    inverse[2, 0] = h[1, 0] * h[2, 1] - h[1, 1] * h[2, 0]
+    inverse[2, 1] = h[0, 1] * h[2, 0] - h[0, 0] * h[2, 1]
+    inverse[2, 2] = h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0]
+    det = h[0, 0] * inverse[0, 0] + h[0, 1] * inverse[1, 0] + h[0, 2] * inverse[2, 0]
+    return values, vectors, inverse / det
 
 
 @njit(cache=True, nogil=True)
