@@ -149,29 +149,44 @@ def line_fits(
         arc[i + 1] = arc[i] + steps[i]
     for i in range(m):
         arc[i] += run[i] * (2.0 * max_extent + 1.0)
-    # First pass: each neighbourhood's scatter matrix, and whether its first-to-last chord runs
-    # along or against a line's orientation (kept as the chord). The second pass, the
-    # orientations, is a loop without neighbours that the compiler can overlap.
+    # First pass: each neighbourhood's scatter matrix, and the chord from its first point to its
+    # last (whether a line's orientation runs along the scan or against it). The neighbourhoods
+    # [lo, hi) only move forward, so their sums are kept as points enter and leave, about an
+    # origin moved to the current point every 16 points (the sums then start afresh) so that
+    # they stay as exact as sums about the point itself. The second pass, the orientations, is
+    # a loop without neighbours that the compiler can overlap.
     cxx, cyy, cxy = np.empty(m), np.empty(m), np.empty(m)
     chord_x, chord_y = np.empty(m), np.empty(m)
     count = np.empty(m, dtype=np.int64)
+    lo = hi = 0
+    ox = oy = sx = sy = sxx = syy = sxy = 0.0
     for i in range(m):
-        lo = max(i - half_window, 0)
-        while arc[lo] < arc[i] - max_extent:
-            lo += 1
-        hi = i + 1
+        new_lo = max(lo, i - half_window)
+        while arc[new_lo] < arc[i] - max_extent:
+            new_lo += 1
+        new_hi = max(hi, i + 1)
         end = min(i + half_window + 1, m)
-        while hi < end and arc[hi] <= arc[i] + max_extent:
-            hi += 1
-        sx = sy = sxx = syy = sxy = 0.0
-        xi, yi = x[i], y[i]
-        for j in range(lo, hi):
-            u, v = x[j] - xi, y[j] - yi
+        while new_hi < end and arc[new_hi] <= arc[i] + max_extent:
+            new_hi += 1
+        if i % 16 == 0:
+            ox, oy = x[i], y[i]
+            lo = hi = new_lo
+            sx = sy = sxx = syy = sxy = 0.0
+        for j in range(lo, min(new_lo, hi)):
+            u, v = x[j] - ox, y[j] - oy
+            sx -= u
+            sy -= v
+            sxx -= u * u
+            syy -= v * v
+            sxy -= u * v
+        for j in range(max(hi, new_lo), new_hi):
+            u, v = x[j] - ox, y[j] - oy
             sx += u
             sy += v
             sxx += u * u
             syy += v * v
             sxy += u * v
+        lo, hi = new_lo, new_hi
         count[i] = hi - lo
         cxx[i] = sxx - sx * sx / count[i]
         cyy[i] = syy - sy * sy / count[i]
