@@ -52,14 +52,15 @@ def beam_directions(angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     angles = np.asarray(angles, dtype=float)
     if not angles.size:
         return np.cos(angles), np.sin(angles)
-    key = (angles.size, float(angles[0]), float(angles[-1]), float(angles[angles.size // 2]))
+    key = (angles.size, angles[0], angles[-1], angles[angles.size // 2])
+    exact = angles.tobytes()
     with _DIRECTIONS_LOCK:
         hit = _DIRECTIONS.get(key)
-        if hit is not None and np.array_equal(hit[0], angles):
+        if hit is not None and hit[0] == exact:
             _DIRECTIONS.move_to_end(key)
             return hit[1], hit[2]
     cos, sin = np.cos(angles), np.sin(angles)
-    kept = _frozen(angles), cos, sin
+    kept = exact, cos, sin
     for arr in kept[1:]:
         arr.setflags(write=False)
     with _DIRECTIONS_LOCK:

@@ -199,6 +199,7 @@ class HistogramMatcher(Matcher):
         shifts = np.arange(self._distance_bins) * cfg.distance_bin
         self._shifts = np.where(shifts >= cfg.window / 2, shifts - cfg.window, shifts)
         self._across = math.cos(math.radians(90.0 - cfg.across_tolerance_deg))
+        self._cos_normal_angle = math.cos(math.radians(cfg.max_normal_angle_deg))
 
     def __repr__(self) -> str:
         return f"HistogramMatcher({self.config})"
@@ -216,8 +217,10 @@ class HistogramMatcher(Matcher):
             min_linearity=cfg.min_linearity,
             points=points,
         )
-        spectrum = kernels.angle_spectrum(geometry.direction, geometry.weight, self._angle_bins)
-        return _Prepared(geometry, spectrum, float(geometry.weight.sum()))
+        spectrum, support = kernels.angle_spectrum(
+            geometry.direction, geometry.weight, self._angle_bins
+        )
+        return _Prepared(geometry, spectrum, support)
 
     def match_points(self, reference: Scan, current: Scan, prior: MotionPrior | None):
         cfg = self.config
@@ -349,38 +352,31 @@ class HistogramMatcher(Matcher):
         large ``|cos|``.
         """
         cfg = self.config
-        c, s = math.cos(psi), math.sin(psi)
-        # The current points turned by psi, then onto the reference's main axes.
-        onto_axes = side.axes @ np.array([[c, -s], [s, c]])
-        expected = side.axes @ prior_xy
         geometry = cur.geometry
-        h_cur, cur_support, curves, deviation = kernels.translation_search(
+        h_cur, curves, support, degenerate, aligned, translation = kernels.translation_search(
             side.spectra,
+            side.support,
+            side.alpha,
             geometry.points,
             geometry.normal,
             geometry.weight,
-            onto_axes,
-            psi - side.alpha,
+            psi,
             self._across,
             cfg.window,
             self._distance_bins,
             self._distance_kernel,
             self._shifts,
-            expected,
+            prior_xy,
             half_width,
             sigma,
+            cfg.min_axis_support,
         )
-        support = np.minimum(side.support, cur_support)
-        degenerate = support < cfg.min_axis_support
-        # A degenerate axis keeps the prior's value.
-        aligned = np.where(degenerate, expected, expected + deviation)
         info: dict = {"degenerate_aligned": degenerate.tolist()}
         for i, label in enumerate("uv"):
             info[f"{label}_histograms"] = (side.histograms[i], h_cur[i])
             info[f"{label}_correlation"] = curves[i]
             info[f"{label}_support"] = float(support[i])
         info["aligned_translation"] = aligned
-        translation = side.axes.T @ aligned
         return translation, info
 
     def _refine(self, ref: _Prepared, cur: _Prepared, seed: np.ndarray, prior_pose: np.ndarray):
@@ -401,11 +397,11 @@ class HistogramMatcher(Matcher):
             geo_r.beam_index,
             geo_r.beam_start,
             geo_r.beam_step,
-            np.asarray(seed, dtype=np.float64),
+            seed,
             cfg.refine_iterations,
             cfg.refine_gate,
             cfg.min_gate,
-            math.cos(math.radians(cfg.max_normal_angle_deg)),
+            self._cos_normal_angle,
             cfg.min_inlier_share,
         )
         status, n_src, pose, history, hessian, n_ok, gate, last_step, sigma2, total = refined[:10]
@@ -430,20 +426,23 @@ class HistogramMatcher(Matcher):
         # A direction is unconstrained when its information is a negligible share of the total
         # and no correspondence faces it: the slight tilt of noisy normals along a hallway's
         # walls adds up to a little information that is noise, not a measurement.
-        weak = eigenvalues < cfg.min_constraint_share * total
         support = np.full(2, np.inf)
-        if np.any(weak):
+        degenerate = [False, False]
+        if eigenvalues[0] < cfg.min_constraint_share * total:  # the smaller one
+            weak = eigenvalues < cfg.min_constraint_share * total
             facing = np.abs(eigenvectors.T @ normals.T) >= 0.5
             support = facing.astype(float) @ robust
             weak &= support < cfg.min_direction_support
-        degenerate = [False, False]
-        for value_is_weak, vector in zip(weak, eigenvectors.T, strict=True):
-            if value_is_weak:
-                degenerate[0] |= abs(vector[0]) >= 0.5
-                degenerate[1] |= abs(vector[1]) >= 0.5
-                # Hold the unconstrained direction at the prior, not at what noise made of it.
-                pose[:2] += vector * float(vector @ (prior_pose[:2] - pose[:2]))
-        if np.any(weak) or not np.all(np.isfinite(inverse)):
+            for value_is_weak, vector in zip(weak, eigenvectors.T, strict=True):
+                if value_is_weak:
+                    degenerate[0] |= abs(vector[0]) >= 0.5
+                    degenerate[1] |= abs(vector[1]) >= 0.5
+                    # Hold the unconstrained direction at the prior, not at what noise made of
+                    # it.
+                    pose[:2] += vector * float(vector @ (prior_pose[:2] - pose[:2]))
+            if weak.any():
+                inverse = np.linalg.pinv(hessian)
+        if not np.isfinite(inverse).all():
             inverse = np.linalg.pinv(hessian)
         covariance = sigma2 * inverse
         for axis, flag in enumerate(degenerate):

@@ -298,15 +298,19 @@ def angle_spectrum(direction, weight, bins):
 
     Returns
     -------
-    numpy.ndarray of complex128, shape (bins // 2 + 1,)
+    spectrum : numpy.ndarray of complex128, shape (bins // 2 + 1,)
+    total : float
+        The summed weight of the points taken.
     """
     hist = np.zeros((1, bins))
     scale = bins / TWO_PI
+    total = 0.0
     for i in range(direction.size):
         w = weight[i]
         if w > 0.0 and math.isfinite(direction[i]):
             _add_soft(hist, 0, direction[i] * scale, w, bins)
-    return np.fft.rfft(hist[0])
+            total += w
+    return np.fft.rfft(hist[0]), total
 
 
 @njit(cache=True, nogil=True)
@@ -475,54 +479,85 @@ def axis_spectra(points, normals, weights, onto, turn, across, period, bins):
 @njit(cache=True, nogil=True)
 def translation_search(
     reference,
+    reference_support,
+    alpha,
     points,
     normals,
     weights,
-    onto,
-    turn,
+    psi,
     across,
     window,
     bins,
     smoothing,
     shifts,
-    expected,
+    prior_xy,
     half_width,
     sigma,
+    min_support,
 ):
-    """The current scan's distance histograms along two axes, their smoothed correlations with
-    the reference's, and each correlation's peak near the expected shift.
+    """The translation along the reference's main direction ``u`` (at ``alpha``) and across it
+    (``v``): the current scan's distance histograms along both, their smoothed correlations with
+    the reference's, and each correlation's peak near the prior's shift.
 
     Parameters
     ----------
     reference : numpy.ndarray of complex128, shape (2, bins // 2 + 1)
-        Spectra of the reference's histograms (:func:`axis_spectra`).
-    points, normals, weights, onto, turn, across
+        Spectra of the reference's histograms along u and v (:func:`axis_spectra`).
+    reference_support : numpy.ndarray, shape (2,)
+    alpha : float
+        The reference's main direction, radians.
+    points, normals, weights
         The current scan, as for :func:`axis_histograms`.
+    psi : float
+        The rotation, radians: the current points are turned by it onto the reference's frame.
+    across : float
     window : float
         Period of the histograms, metres.
     bins : int
     smoothing : numpy.ndarray, shape (bins // 2 + 1,)
-    shifts, expected, half_width, sigma
+    shifts : numpy.ndarray, shape (bins,)
+    prior_xy : numpy.ndarray, shape (2,)
+        The prior's translation, reference frame, metres.
+    half_width, sigma
         As for :func:`translation_peaks`.
+    min_support : float
+        An axis with less support (the smaller of the two scans') is degenerate and keeps the
+        prior's value.
 
     Returns
     -------
     hist : numpy.ndarray, shape (2, bins)
-    support : numpy.ndarray, shape (2,)
     curves : numpy.ndarray, shape (2, bins)
-    deviation : numpy.ndarray, shape (2,)
-        Each peak's shift from the expected one, metres, sub-bin.
+    support : numpy.ndarray, shape (2,)
+    degenerate : numpy.ndarray of bool, shape (2,)
+    aligned : numpy.ndarray, shape (2,)
+        The translation along u and v, metres.
+    translation : numpy.ndarray, shape (2,)
+        The same in the reference frame.
     """
-    hist, support = axis_histograms(points, normals, weights, onto, turn, across, window, bins)
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    c, s = math.cos(psi), math.sin(psi)
+    # The current points turned by psi, then onto the reference's axes (rows u, v).
+    onto = np.array([[ca * c + sa * s, -ca * s + sa * c], [-sa * c + ca * s, sa * s + ca * c]])
+    hist, support = axis_histograms(
+        points, normals, weights, onto, psi - alpha, across, window, bins
+    )
     spectra = reference * np.conj(np.fft.rfft(hist, axis=1))
     for r in range(2):
         spectra[r] *= smoothing
     curves = np.fft.irfft(spectra, bins, axis=1)
+    expected = np.array([ca * prior_xy[0] + sa * prior_xy[1], -sa * prior_xy[0] + ca * prior_xy[1]])
     best, deviation = translation_peaks(curves, shifts, expected, window, half_width, sigma)
     bin_width = window / bins
+    degenerate = np.zeros(2, dtype=np.bool_)
+    aligned = expected.copy()
     for r in range(2):
-        deviation[r] += _peak_offset(curves[r], best[r]) * bin_width
-    return hist, support, curves, deviation
+        support[r] = min(support[r], reference_support[r])
+        degenerate[r] = support[r] < min_support
+        if not degenerate[r]:
+            aligned[r] += deviation[r] + _peak_offset(curves[r], best[r]) * bin_width
+    translation = np.array([ca * aligned[0] - sa * aligned[1], sa * aligned[0] + ca * aligned[1]])
+    return hist, curves, support, degenerate, aligned, translation
 
 
 @njit(cache=True, nogil=True)
