@@ -7,6 +7,7 @@ the same run, since the machines are shared and noisy.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import functools
 import json
 import platform
@@ -156,10 +157,18 @@ def _intel_pairs(n_pairs: int):
     return [(scans[k], scans[k + 1]) for k in range(start, start + n_pairs)]
 
 
+def _fresh(scan):
+    """A new Scan with the same beams: what a scan computes of itself once (its valid mask, beam
+    spacing) is then computed again, in the timing, by the matcher timed on it."""
+    return dataclasses.replace(scan)
+
+
 def _time_pairs(matcher, pairs):
-    """Median seconds per pair, each matched from scratch (both scans prepared in the timing)."""
+    """Median seconds per pair, each matched from scratch (both scans prepared in the timing),
+    and the results."""
     seconds, results = [], []
     for reference, current in pairs:
+        reference, current = _fresh(reference), _fresh(current)
         matcher.clear_cache()
         start = time.perf_counter()
         results.append(matcher.match(reference, current))
@@ -171,12 +180,19 @@ def _time_sequence(matcher, pairs) -> float:
     """Median seconds per pair of consecutive pairs matched in order, as odometry does: each
     scan is prepared once, as the current scan, and reused as the next pair's reference."""
     matcher.clear_cache()
+    fresh = {id(scan): _fresh(scan) for pair in pairs for scan in pair}
     seconds = []
     for reference, current in pairs:
+        reference, current = fresh[id(reference)], fresh[id(current)]
         start = time.perf_counter()
         matcher.match(reference, current)
         seconds.append(time.perf_counter() - start)
     return float(np.median(seconds[1:]))
+
+
+def _rounds(timings: list[list[float]]) -> list[float]:
+    """Per matcher, the median over rounds of its per-round medians."""
+    return [float(np.median(column)) for column in zip(*timings, strict=True)]
 
 
 def bench_lines(quick: bool) -> dict:
@@ -210,21 +226,37 @@ def bench_lines(quick: bool) -> dict:
 
 
 def bench_matchers(quick: bool) -> dict:
-    n_pairs = 100 if quick else 500
+    """Every matcher on the same pairs. The matchers take turns in rounds (each round times
+    every matcher on all the pairs), and a matcher's time is the median over the rounds of its
+    median per pair: a slow spell of a shared machine then spoils one round, not the ratio."""
+    n_pairs, n_rounds = (100, 1) if quick else (500, 3)
     sim_pairs, truth = _simulated_pairs(n_pairs)
     intel = _intel_pairs(n_pairs)
+    labels = list(MATCHER_CASES)
+    matchers = [make_matcher(name, **settings) for name, settings in MATCHER_CASES.values()]
+    sim_rounds, sequence_rounds, intel_rounds = [], [], []
+    for _ in range(n_rounds):
+        timed = [_time_pairs(matcher, sim_pairs) for matcher in matchers]
+        sim_rounds.append([seconds for seconds, _ in timed])
+        sim_results = [results for _, results in timed]
+        sequence_rounds.append([_time_sequence(matcher, sim_pairs) for matcher in matchers])
+        if intel:
+            timed = [_time_pairs(matcher, intel) for matcher in matchers]
+            intel_rounds.append([seconds for seconds, _ in timed])
+            intel_results = [results for _, results in timed]
+    sim_s, sequence_s = _rounds(sim_rounds), _rounds(sequence_rounds)
+    if intel:
+        intel_s = _rounds(intel_rounds)
     rows = {}
-    for label, (name, settings) in MATCHER_CASES.items():
-        matcher = make_matcher(name, **settings)
-        sim_s, sim_results = _time_pairs(matcher, sim_pairs)
-        usable = np.array([r.usable for r in sim_results])
-        poses = np.array([r.pose for r in sim_results])
+    for k, label in enumerate(labels):
+        usable = np.array([r.usable for r in sim_results[k]])
+        poses = np.array([r.pose for r in sim_results[k]])
         error = poses - truth
         translation = np.hypot(error[:, 0], error[:, 1])[usable]
         rotation = np.degrees(np.abs(wrap_angle(error[:, 2][usable])))
         row = {
-            "sim_median_ms": 1e3 * sim_s,
-            "sim_sequence_median_ms": 1e3 * _time_sequence(matcher, sim_pairs),
+            "sim_median_ms": 1e3 * sim_s[k],
+            "sim_sequence_median_ms": 1e3 * sequence_s[k],
             "sim_unusable": int((~usable).sum()),
             "sim_translation_error_mm_median": 1e3 * float(np.median(translation)),
             "sim_translation_error_mm_p95": 1e3 * float(np.percentile(translation, 95)),
@@ -232,9 +264,8 @@ def bench_matchers(quick: bool) -> dict:
             "sim_rotation_error_deg_p95": float(np.percentile(rotation, 95)),
         }
         if intel:
-            intel_s, intel_results = _time_pairs(matcher, intel)
-            row["intel_median_ms"] = 1e3 * intel_s
-            row["intel_unusable"] = sum(not r.usable for r in intel_results)
+            row["intel_median_ms"] = 1e3 * intel_s[k]
+            row["intel_unusable"] = sum(not r.usable for r in intel_results[k])
         rows[label] = row
     icp = rows["icp point-to-plane"]
     for row in rows.values():
@@ -244,8 +275,10 @@ def bench_matchers(quick: bool) -> dict:
     return {
         "case": f"match {len(sim_pairs)} simulated pairs (360 deg, 0.5 deg, 2 cm) and "
         f"{len(intel)} Intel pairs (180 deg, 1 deg), per pair from scratch (in seq: consecutive "
-        "pairs in order, each scan prepared once, as in odometry)",
+        f"pairs in order, each scan prepared once, as in odometry); median of {n_rounds} "
+        "rounds",
         "pairs": {"simulated": len(sim_pairs), "intel": len(intel)},
+        "rounds": n_rounds,
         "matchers": rows,
         "goals": {"thesis_ms": 0.5, "histogram_ms": 1.0, "speedup_over_icp": 3.0},
     }

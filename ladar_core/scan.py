@@ -14,6 +14,7 @@ import functools
 import math
 import threading
 from collections.abc import Iterable, Iterator, Sequence
+from typing import NamedTuple
 
 import numpy as np
 
@@ -29,11 +30,47 @@ def _frozen(values, dtype=float) -> np.ndarray:
     return arr
 
 
-# The beams' unit vectors of the last few beam geometries (the scans of one scanner share theirs;
-# the cosines and sines would otherwise be most of the time it takes to turn ranges into points).
-_DIRECTIONS: collections.OrderedDict = collections.OrderedDict()
-_DIRECTIONS_KEPT = 8
-_DIRECTIONS_LOCK = threading.Lock()
+# What the last few distinct sets of beam angles are, remembered: the scans of one scanner share
+# their angles, and the cosines and sines (and the check of the spacing) would otherwise be much
+# of the time it takes to turn a new scan's ranges into points.
+_GEOMETRIES: collections.OrderedDict = collections.OrderedDict()
+_GEOMETRIES_KEPT = 8
+_GEOMETRIES_LOCK = threading.Lock()
+
+
+class _BeamGeometry(NamedTuple):
+    angles: bytes
+    cos: np.ndarray
+    sin: np.ndarray
+    even_step: float
+
+
+def _even_step(angles: np.ndarray) -> float:
+    if angles.size < 2:
+        return math.nan
+    mean_step = (angles[-1] - angles[0]) / (angles.size - 1)
+    if np.abs(np.diff(angles) - mean_step).max() <= 1e-9 * max(abs(mean_step), 1e-12):
+        return float(mean_step)
+    return math.nan
+
+
+def _beam_geometry(angles: np.ndarray) -> _BeamGeometry:
+    key = (angles.size, angles[0], angles[-1], angles[angles.size // 2]) if angles.size else ()
+    exact = angles.tobytes()
+    with _GEOMETRIES_LOCK:
+        hit = _GEOMETRIES.get(key)
+        if hit is not None and hit.angles == exact:
+            _GEOMETRIES.move_to_end(key)
+            return hit
+    cos, sin = np.cos(angles), np.sin(angles)
+    cos.setflags(write=False)
+    sin.setflags(write=False)
+    geometry = _BeamGeometry(exact, cos, sin, _even_step(angles))
+    with _GEOMETRIES_LOCK:
+        _GEOMETRIES[key] = geometry
+        while len(_GEOMETRIES) > _GEOMETRIES_KEPT:
+            _GEOMETRIES.popitem(last=False)
+    return geometry
 
 
 def beam_directions(angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -49,25 +86,8 @@ def beam_directions(angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     cos, sin : numpy.ndarray, shape (n,)
         Read-only.
     """
-    angles = np.asarray(angles, dtype=float)
-    if not angles.size:
-        return np.cos(angles), np.sin(angles)
-    key = (angles.size, angles[0], angles[-1], angles[angles.size // 2])
-    exact = angles.tobytes()
-    with _DIRECTIONS_LOCK:
-        hit = _DIRECTIONS.get(key)
-        if hit is not None and hit[0] == exact:
-            _DIRECTIONS.move_to_end(key)
-            return hit[1], hit[2]
-    cos, sin = np.cos(angles), np.sin(angles)
-    kept = exact, cos, sin
-    for arr in kept[1:]:
-        arr.setflags(write=False)
-    with _DIRECTIONS_LOCK:
-        _DIRECTIONS[key] = kept
-        while len(_DIRECTIONS) > _DIRECTIONS_KEPT:
-            _DIRECTIONS.popitem(last=False)
-    return cos, sin
+    geometry = _beam_geometry(np.asarray(angles, dtype=float))
+    return geometry.cos, geometry.sin
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -175,8 +195,10 @@ class Scan:
     def valid(self) -> np.ndarray:
         """Mask of usable returns, shape (n,)."""
         r = self.ranges
-        with np.errstate(invalid="ignore"):
-            mask = np.isfinite(r) & (r > 0) & (r >= self.min_range) & (r < self.max_range)
+        # Comparisons with NaN are false, and inf is not below any max_range (inf < inf is
+        # false): NaN and inf fall out with the ranges out of bounds.
+        mask = (r >= self.min_range) if self.min_range > 0 else (r > 0)
+        mask &= r < self.max_range
         mask.setflags(write=False)
         return mask
 
@@ -198,12 +220,7 @@ class Scan:
     def even_step(self) -> float:
         """The angle between consecutive beams when they are evenly spaced (to 1e-9 of it),
         radians; NaN when they are not, or for fewer than two beams."""
-        if len(self) < 2:
-            return math.nan
-        mean_step = (self.angles[-1] - self.angles[0]) / (len(self) - 1)
-        if np.abs(np.diff(self.angles) - mean_step).max() <= 1e-9 * max(abs(mean_step), 1e-12):
-            return float(mean_step)
-        return math.nan
+        return _beam_geometry(self.angles).even_step
 
     @functools.cached_property
     def is_full_turn(self) -> bool:

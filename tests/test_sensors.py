@@ -204,6 +204,10 @@ def test_scan_valid_mask_rules():
     all_points = scan.points(valid_only=False)
     assert all_points.shape == (s.n_beams, 2)
     assert np.all(np.isnan(all_points[:6]))
+    # No range limits: still only the finite, positive ranges.
+    odd = [math.nan, math.inf, -math.inf, -1.0, 0.0, 1e-300, 5.0]
+    unbounded = Scan(ranges=odd, angles=np.linspace(0.0, 1.0, len(odd)))
+    np.testing.assert_array_equal(unbounded.valid, [False] * 5 + [True, True])
 
 
 def test_scan_points_in_sensor_frame():
