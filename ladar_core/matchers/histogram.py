@@ -261,18 +261,16 @@ class HistogramMatcher(Matcher):
             "histogram_pose": np.array([*translation, psi]),
             **axis_info,
         }
-        degenerate_aligned = axis_info["degenerate_aligned"]
-        pose = np.array([translation[0], translation[1], psi])
-        covariance = np.full((3, 3), np.nan)
+        pose = diagnostics["histogram_pose"].copy()
         if not cfg.refine:
-            flags = _flags_from_aligned(degenerate_aligned, alpha)
+            flags = _flags_from_aligned(axis_info["degenerate_aligned"], alpha)
             return MatchResult(
                 pose=pose,
                 usable=True,
                 quality=distinctness,
                 degenerate_x=flags[0],
                 degenerate_y=flags[1],
-                covariance=covariance,
+                covariance=np.full((3, 3), np.nan),
                 diagnostics=diagnostics,
             )
         refined = self._refine(ref, cur, pose, prior_pose)
@@ -442,7 +440,7 @@ class HistogramMatcher(Matcher):
                     pose[:2] += vector * float(vector @ (prior_pose[:2] - pose[:2]))
             if weak.any():
                 inverse = np.linalg.pinv(hessian)
-        if not np.isfinite(inverse).all():
+        if not math.isfinite(inverse[0, 0]):  # singular: every entry divided by a zero determinant
             inverse = np.linalg.pinv(hessian)
         covariance = sigma2 * inverse
         for axis, flag in enumerate(degenerate):
