@@ -835,12 +835,15 @@ timing.round(3)
 # The thesis's own algorithm, with its 3600 angle bins and 400 distance bins, takes well under a
 # millisecond per pair in NumPy — under a hundredth of the 10 Hz budget the MATLAB version missed.
 # Its cost is a handful of FFTs of a few thousand samples. The improved matcher adds line fits
-# through every point's neighbours and a Gauss–Newton refinement over the points; those loops are
-# compiled with numba (`ladar_core.matchers.kernels`: one pass over the points each, where NumPy
-# needed tens of whole-array calls), which puts the improved matcher under one and a half times
-# the thesis-exact one's time and at half to two thirds of Open3D's point-to-plane ICP's, at
-# ICP's accuracy or better (the table above; `make bench` gives the same comparison on 500 pairs).
-# Timings vary by a factor of about two with the machine and its load; the ratios are steadier.
+# through every point's neighbours and a Gauss–Newton refinement over the points. Each of its
+# steps is compiled with numba (`ladar_core.matchers.kernels`): one pass over the points where
+# NumPy needed tens of whole-array calls, with the step's FFTs inside it (numpy.fft in compiled
+# code, through rocket-fft), and the refinement finds each point's correspondence by walking a
+# beam or two from its neighbour's instead of computing its bearing. That makes the improved
+# matcher about as fast as the thesis-exact one (plain NumPy) or faster, and puts it at about a
+# third of Open3D's point-to-plane ICP's time, at ICP's accuracy or better (the table above;
+# `make bench` gives the same comparison on 500 pairs). Timings vary by a factor of about two with the
+# machine and its load; the ratios are steadier.
 # (In an odometry run each scan is prepared once and serves as reference for the next, which
 # saves a little more.)
 #
@@ -1127,4 +1130,4 @@ write_results(RESULTS_DIR, "03_histogram_method", results)
 #   between scans, as the improved matcher does, removes both.
 # * The improved matcher (line-fit directions, soft bins, prior windows, per-axis evidence,
 #   point-to-line refinement) reaches about 2 mm and 0.01° per pair, like point-to-plane ICP, in
-#   half to two thirds of ICP's time (its loops over the points compiled with numba).
+#   about a third of ICP's time (each of its steps compiled with numba, FFTs included).
