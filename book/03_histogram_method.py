@@ -842,8 +842,8 @@ timing.round(3)
 # beam or two from its neighbour's instead of computing its bearing. That makes the improved
 # matcher about as fast as the thesis-exact one (plain NumPy) or faster, and puts it at about a
 # third of Open3D's point-to-plane ICP's time, at ICP's accuracy or better (the table above;
-# `make bench` gives the same comparison on 500 pairs). Timings vary by a factor of about two with the
-# machine and its load; the ratios are steadier.
+# `make bench` gives the same comparison on 500 pairs). Timings vary by a factor of about two
+# with the machine and its load; the ratios are steadier.
 # (In an odometry run each scan is prepared once and serves as reference for the next, which
 # saves a little more.)
 #

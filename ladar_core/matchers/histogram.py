@@ -164,7 +164,6 @@ class _Prepared:
 @dataclasses.dataclass(frozen=True, eq=False)
 class _ReferenceSide:
     alpha: float
-    axes: np.ndarray
     support: np.ndarray
     histograms: np.ndarray
     spectra: np.ndarray
@@ -338,7 +337,7 @@ class HistogramMatcher(Matcher):
                 self.config.window,
                 self._distance_bins,
             )
-            side = _ReferenceSide(alpha, axes, support, histograms, spectra)
+            side = _ReferenceSide(alpha, support, histograms, spectra)
             ref.as_reference["side"] = side
         return side
 

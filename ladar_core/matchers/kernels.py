@@ -366,7 +366,7 @@ def folded_peak(spectrum, smoothing, quarter):
 @njit(cache=True, nogil=True)
 def axis_histograms(points, normals, weights, onto, turn, across, period, bins):
     """Soft distance histograms of the points along two axes, each from the points whose wall
-    runs across that axis (see ``HistogramMatcher._axis_weights``).
+    runs across that axis (see ``HistogramMatcher._translation``).
 
     Parameters
     ----------
