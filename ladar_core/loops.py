@@ -89,7 +89,12 @@ class LoopClosureConfig:
     consistency_window : int
         Two hypotheses check each other when both of their nodes are this many nodes apart at
         most. They agree when the one, carried through the odometry between their nodes,
-        predicts the other within 10 cm + 2 % and 1° + 0.5° per metre of that path.
+        predicts the other within the two tolerances below, which grow with that path.
+    consistency_tolerance, consistency_tolerance_per_metre : float
+        The translation tolerance, metres: a constant and a share of the path between the two
+        hypotheses' nodes (metres per metre).
+    consistency_tolerance_rotation_deg, consistency_tolerance_rotation_per_metre_deg : float
+        The heading tolerance, degrees, and degrees per metre of that path.
     min_partners : int
         Agreeing neighbours a hypothesis needs to be kept (0 keeps every hypothesis).
     odometry_sigma, odometry_sigma_per_metre : float
@@ -126,6 +131,10 @@ class LoopClosureConfig:
     rounds: int = 2
     later_round_growth: float = 0.2
     consistency_window: int = 10
+    consistency_tolerance: float = 0.1
+    consistency_tolerance_per_metre: float = 0.02
+    consistency_tolerance_rotation_deg: float = 1.0
+    consistency_tolerance_rotation_per_metre_deg: float = 0.5
     min_partners: int = 1
     odometry_sigma: float = 0.01
     odometry_sigma_per_metre: float = 0.02
@@ -160,6 +169,8 @@ class LoopClosureConfig:
             "loop_sigma_rotation_deg",
             "loop_window",
             "descriptor_max_range",
+            "consistency_tolerance",
+            "consistency_tolerance_rotation_deg",
         )
         non_negative = (
             "min_travel",
@@ -169,6 +180,8 @@ class LoopClosureConfig:
             "odometry_sigma_rotation_per_metre_deg",
             "odometry_sigma_rotation_per_turn",
             "later_round_growth",
+            "consistency_tolerance_per_metre",
+            "consistency_tolerance_rotation_per_metre_deg",
         )
         for name in positive:
             value = getattr(self, name)
@@ -332,8 +345,15 @@ def _consistent(hypotheses, node_poses, path, cfg) -> np.ndarray:
         apart = np.abs(path[first[near]] - path[first[a]]) + np.abs(
             path[second[near]] - path[second[a]]
         )
-        agree = (np.hypot(disagreement[:, 0], disagreement[:, 1]) <= 0.1 + 0.02 * apart) & (
-            np.abs(disagreement[:, 2]) <= np.radians(1.0 + 0.5 * apart)
+        agree = (
+            np.hypot(disagreement[:, 0], disagreement[:, 1])
+            <= cfg.consistency_tolerance + cfg.consistency_tolerance_per_metre * apart
+        ) & (
+            np.abs(disagreement[:, 2])
+            <= np.radians(
+                cfg.consistency_tolerance_rotation_deg
+                + cfg.consistency_tolerance_rotation_per_metre_deg * apart
+            )
         )
         partners[a] = np.count_nonzero(agree)
     return partners >= cfg.min_partners

@@ -79,6 +79,27 @@ def test_a_drifted_out_and_back_run_is_pulled_back_onto_the_truth():
     assert len(result.nodes) < len(scans)
 
 
+def test_the_consistency_tolerances_decide_which_hypotheses_are_kept():
+    out = [(3.5, 3.0), (3.5, 11.5), (17.5, 11.5), (17.5, 3.0)]
+    scans, odometry, _ = _drifted_run(out + out[::-1][1:], turn_bias_deg=0.1, seed=4)
+    default = close_loops(scans, odometry)
+    # Tolerances far below the loop matches' own errors: no two hypotheses agree.
+    strict = close_loops(
+        scans,
+        odometry,
+        LoopClosureConfig(
+            consistency_tolerance=1e-6,
+            consistency_tolerance_per_metre=0.0,
+            consistency_tolerance_rotation_deg=1e-6,
+            consistency_tolerance_rotation_per_metre_deg=0.0,
+        ),
+    )
+    assert default.n_loops >= 20
+    assert strict.hypotheses > 0  # the matches were found, and not one of them confirmed
+    assert strict.n_loops == 0
+    np.testing.assert_array_equal(strict.poses, odometry.poses)
+
+
 def test_a_run_that_never_comes_back_is_left_as_it_is():
     scans, odometry, _ = _drifted_run([(3.5, 3.0), (3.5, 11.5), (17.5, 11.5)], 0.1, seed=5)
     result = close_loops(scans, odometry)
@@ -138,6 +159,10 @@ def test_a_single_scan_has_no_loop():
         dict(min_quality=1.5),
         dict(robust_scales=()),
         dict(loop_sigma=float("nan")),
+        dict(consistency_tolerance=0.0),
+        dict(consistency_tolerance_per_metre=-0.01),
+        dict(consistency_tolerance_rotation_deg=float("inf")),
+        dict(consistency_tolerance_rotation_per_metre_deg=-1.0),
     ],
 )
 def test_bad_settings_are_refused(setting):
