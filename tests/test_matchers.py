@@ -435,17 +435,11 @@ def test_refinement_reports_normal_equations_without_a_rotation_as_singular():
         points,
         normals,
         np.ones(len(points)),
-        bearings,
         1000,
         points,
         normals,
         np.ones(len(points)),
-        bearings,
         normals,
-        True,
-        np.arange(len(points)),
-        bearings[0],
-        np.radians(30.0),
         np.array([0.01, 0.0, 0.0]),
         10,
         0.3,
@@ -459,22 +453,21 @@ def test_refinement_reports_normal_equations_without_a_rotation_as_singular():
 
 
 @pytest.mark.parametrize(
-    ("closed", "n", "step_deg", "start"),
+    ("n", "step_deg", "start"),
     [
-        (True, 720, 0.5, -np.pi),  # a spinning scanner
-        (False, 181, 1.0, -np.pi / 2),  # a SICK LMS
+        (720, 0.5, -np.pi),  # a spinning scanner
+        (181, 1.0, -np.pi / 2),  # a SICK LMS
         # A spinning scanner's scan deskewed while turning: a little less than a turn, from 0.
-        (False, 710, 0.5, 0.0),
+        (710, 0.5, 0.0),
     ],
 )
-def test_bearing_lookup_on_the_grid_and_the_walk_find_the_nearest_beam(closed, n, step_deg, start):
+def test_the_walk_round_the_beams_finds_the_nearest_beam_from_any_start(n, step_deg, start):
     from ladar_core.matchers import kernels
 
     rng = np.random.default_rng(7)
     step = np.radians(step_deg)
     beam_index = np.flatnonzero(rng.random(n) > 0.3)  # gaps where beams had no return
     bearings = start + step * beam_index
-    first_at = kernels._first_at_or_after(beam_index)
     # Bearings all round, and exactly on beams and half-way between them (the ties).
     probes = np.r_[
         rng.uniform(-np.pi, np.pi, 2000),
@@ -485,18 +478,10 @@ def test_bearing_lookup_on_the_grid_and_the_walk_find_the_nearest_beam(closed, n
     ]
     beam_unit = np.c_[np.cos(bearings), np.sin(bearings)]
     for b in probes:
-        b = float(np.angle(np.exp(1j * b)))  # as the refinement wraps them
-
-        def off(j, b=b):
-            return abs(np.angle(np.exp(1j * (bearings[j] - b))))
-
-        nearest = min(off(j) for j in range(len(bearings)))
-        looked_up = kernels._nearest_in_bearing(b, bearings, closed, first_at, start, step)
-        searched = kernels._nearest_in_bearing(b, bearings, closed, first_at, start, np.nan)
-        assert looked_up == searched
-        assert off(looked_up) == pytest.approx(nearest, abs=1e-12)
-        # Walking round the beams from anywhere finds one as near (the same beam, or half-way
-        # between two, the other).
-        for begin in (looked_up, (looked_up + 5) % len(bearings), int(rng.integers(len(bearings)))):
+        off = np.abs(np.angle(np.exp(1j * (bearings - b))))
+        nearest = int(np.argmin(off))
+        # From the nearest beam itself, a few beams off, the first beam and anywhere: one as
+        # near (the same beam, or half-way between two, the other).
+        for begin in (nearest, (nearest + 5) % len(bearings), 0, int(rng.integers(len(bearings)))):
             walked = kernels._walk_to_nearest(3 * np.cos(b), 3 * np.sin(b), begin, beam_unit)
-            assert off(walked) == pytest.approx(nearest, abs=1e-12), (b, begin)
+            assert off[walked] == pytest.approx(off[nearest], abs=1e-12), (b, begin)

@@ -41,12 +41,6 @@ class LocalGeometry:
         Index of the stretch of consecutive, close points each point belongs to.
     closed : bool
         The scan covers a full revolution.
-    beam_index : numpy.ndarray of int, shape (m,)
-        Index in the scan of each point's beam.
-    beam_start, beam_step : float
-        First beam angle of the scan and the angle between its beams, radians, when they are
-        evenly spaced (``beam_step`` NaN when not): the points' bearings are then on that grid,
-        and a bearing's nearest points are found without a search.
     beam_unit : numpy.ndarray, shape (m, 2)
         Unit vector of each point's beam.
     """
@@ -58,9 +52,6 @@ class LocalGeometry:
     weight: np.ndarray
     run: np.ndarray
     closed: bool
-    beam_index: np.ndarray
-    beam_start: float
-    beam_step: float
     beam_unit: np.ndarray
 
 
@@ -144,7 +135,7 @@ def local_geometry(
         if not (math.isfinite(value) and value > 0):
             raise ValueError(f"Expected a positive {name}, got {value!r}")
     cos, sin = beam_directions(scan.angles)
-    pts, ranges, bearings, beam_index, beam_unit = kernels.valid_points(
+    pts, ranges, bearings, beam_unit = kernels.valid_points(
         scan.ranges, cos, sin, scan.angles, scan.valid
     )
     if points is not None:
@@ -174,8 +165,5 @@ def local_geometry(
         weight,
         run.astype(np.intp, copy=False),
         scan.is_full_turn,
-        beam_index,
-        float(scan.angles[0]) if len(scan) else math.nan,
-        scan.even_step,
         beam_unit,
     )

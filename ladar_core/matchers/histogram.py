@@ -383,17 +383,11 @@ class HistogramMatcher(Matcher):
             geo_c.points,
             geo_c.normal,
             geo_c.weight,
-            geo_c.bearings,
             cfg.refine_max_points,
             geo_r.points,
             geo_r.normal,
             geo_r.weight,
-            geo_r.bearings,
             geo_r.beam_unit,
-            geo_r.closed,
-            geo_r.beam_index,
-            geo_r.beam_start,
-            geo_r.beam_step,
             seed,
             cfg.refine_iterations,
             cfg.refine_gate,
@@ -425,6 +419,7 @@ class HistogramMatcher(Matcher):
         # walls adds up to a little information that is noise, not a measurement.
         support = np.full(2, np.inf)
         degenerate = [False, False]
+        weak = np.zeros(2, dtype=bool)
         if eigenvalues[0] < cfg.min_constraint_share * total:  # the smaller one
             weak = eigenvalues < cfg.min_constraint_share * total
             facing = np.abs(eigenvectors.T @ normals.T) >= 0.5
@@ -437,9 +432,8 @@ class HistogramMatcher(Matcher):
                     # Hold the unconstrained direction at the prior, not at what noise made of
                     # it.
                     pose[:2] += vector * float(vector @ (prior_pose[:2] - pose[:2]))
-            if weak.any():
-                inverse = np.linalg.pinv(hessian)
-        if not math.isfinite(inverse[0, 0]):  # singular: every entry divided by a zero determinant
+        # A singular matrix has no finite entry in its cofactor inverse (all are over det = 0).
+        if weak.any() or not math.isfinite(inverse[0, 0]):
             inverse = np.linalg.pinv(hessian)
         covariance = sigma2 * inverse
         for axis, flag in enumerate(degenerate):

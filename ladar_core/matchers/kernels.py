@@ -92,7 +92,6 @@ def valid_points(ranges, cos, sin, angles, valid):
     -------
     points : numpy.ndarray, shape (m, 2)
     valid_ranges, bearings : numpy.ndarray, shape (m,)
-    beam_index : numpy.ndarray of int64, shape (m,)
     beam_unit : numpy.ndarray, shape (m, 2)
         Unit vector of each point's beam.
     """
@@ -101,16 +100,15 @@ def valid_points(ranges, cos, sin, angles, valid):
         m += 1 if valid[i] else 0
     points, beam_unit = np.empty((m, 2)), np.empty((m, 2))
     valid_ranges, bearings = np.empty(m), np.empty(m)
-    beam_index = np.empty(m, dtype=np.int64)
     k = 0
     for i in range(valid.size):
         if valid[i]:
             r = ranges[i]
             points[k, 0], points[k, 1] = r * cos[i], r * sin[i]
             beam_unit[k, 0], beam_unit[k, 1] = cos[i], sin[i]
-            valid_ranges[k], bearings[k], beam_index[k] = r, angles[i], i
+            valid_ranges[k], bearings[k] = r, angles[i]
             k += 1
-    return points, valid_ranges, bearings, beam_index, beam_unit
+    return points, valid_ranges, bearings, beam_unit
 
 
 @njit(cache=True, nogil=True)
@@ -560,64 +558,6 @@ def translation_search(
     return hist, curves, support, degenerate, aligned, translation
 
 
-@njit(cache=True, nogil=True)
-def _first_at_or_after(beam_index):
-    """Per beam ``k`` of a grid, the first point whose beam index is ``k`` or more (the number of
-    points past the last one), shape (beam_index[-1] + 2,)."""
-    m = beam_index.size
-    size = (beam_index[m - 1] + 2) if m else 1
-    first = np.empty(size, dtype=np.int64)
-    j = 0
-    for k in range(size):
-        while j < m and beam_index[j] < k:
-            j += 1
-        first[k] = j
-    return first
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _nearest_in_bearing(b, bearings, closed, first_at, start, step):
-    """Index of the beam of ``bearings`` (increasing) nearest to the bearing ``b`` (radians).
-
-    With the beams on an even grid (``step`` finite; ``first_at`` from
-    :func:`_first_at_or_after`, ``start`` the grid's first angle) the search is a look-up;
-    otherwise a binary search. Both find the same beam.
-    """
-    m = bearings.size
-    # The bearing among the beams' angles: into [bearings[0], bearings[0] + 2 pi) round a full
-    # turn, and within half a turn of the middle of an arc (whose angles need not lie in
-    # [-pi, pi): a spinning scanner's scan deskewed while turning spans a little less than a
-    # turn, from wherever its first beam was).
-    low = bearings[0] if closed else 0.5 * (bearings[0] + bearings[m - 1]) - math.pi
-    while b < low:
-        b += TWO_PI
-    while b >= low + TWO_PI:
-        b -= TWO_PI
-    if math.isfinite(step):
-        # The first bearing >= b, as searchsorted finds it: the look-up lands on it or next to it.
-        k = min(max(math.ceil((b - start) / step), 0), first_at.size - 1)
-        slot = first_at[k]
-        while slot > 0 and bearings[slot - 1] >= b:
-            slot -= 1
-        while slot < m and bearings[slot] < b:
-            slot += 1
-    else:
-        slot = np.searchsorted(bearings, b)
-    if slot < m:
-        above, above_index = bearings[slot], slot
-    elif closed:
-        above, above_index = bearings[0] + TWO_PI, 0
-    else:
-        above, above_index = math.inf, m - 1
-    if slot > 0:
-        below, below_index = bearings[slot - 1], slot - 1
-    elif closed:
-        below, below_index = bearings[m - 1] - TWO_PI, m - 1
-    else:
-        below, below_index = -math.inf, 0
-    return above_index if above - b < b - below else below_index
-
-
 @njit(cache=True, nogil=True, inline="always")
 def _walk_to_nearest(px, py, j, beam_unit):
     """From beam ``j``, the neighbouring beams (unit vectors ``beam_unit``, in increasing bearing)
@@ -727,17 +667,11 @@ def point_to_line_refinement(
     source,
     source_normal,
     source_weight,
-    source_bearings,
     max_points,
     target,
     target_normal,
     target_weight,
-    bearings,
     beam_unit,
-    closed,
-    beam_index,
-    beam_start,
-    beam_step,
     seed,
     iterations,
     gate,
@@ -748,9 +682,9 @@ def point_to_line_refinement(
     """Gauss–Newton on the distances of the moved ``source`` points to ``target``'s local lines.
 
     Correspondences are by bearing (the target beam nearest in bearing to the moved point:
-    walked to from the previous point's beam, the first point's from the beam its bearing turned
-    by the seed falls on, and later from the last correspondence), kept while the pose stays
-    within 5 mm and 1 mrad of where they were found; a correspondence counts
+    walked to from the previous point's beam, the first point's from the first beam, and later
+    from the last correspondence), kept while the pose stays within 5 mm and 1 mrad of where
+    they were found; a correspondence counts
     when its lines agree within ``acos(cos_normal)`` and it lies within the gate, which shrinks
     with the residuals to ``min_gate``. Residuals are weighed by the target's linearity and a
     Cauchy function of 3 robust scales.
@@ -762,21 +696,12 @@ def point_to_line_refinement(
     source_weight : numpy.ndarray, shape (p,)
         The points with a positive weight (those on lines) are used, an even subsample of
         ``n <= max_points`` of them.
-    source_bearings : numpy.ndarray, shape (p,)
-        Their beam angles, radians (where the search for a correspondence starts).
     max_points : int
     target, target_normal : numpy.ndarray, shape (m, 2)
+        Target points in beam order (increasing bearing), and their unit normals.
     target_weight : numpy.ndarray, shape (m,)
-    bearings : numpy.ndarray, shape (m,)
-        Beam angles of the target points, increasing.
     beam_unit : numpy.ndarray, shape (m, 2)
-        Unit vectors of those beams.
-    closed : bool
-        The target scan covers the full circle (bearings wrap round).
-    beam_index : numpy.ndarray of int64, shape (m,)
-    beam_start, beam_step : float
-        The target points' beams on the scan's grid (``beam_step`` NaN when the beams are not
-        evenly spaced), see :class:`.features.LocalGeometry`.
+        Unit vectors of the target points' beams.
     seed : numpy.ndarray, shape (3,)
         Starting pose (x, y, psi).
 
@@ -815,7 +740,6 @@ def point_to_line_refinement(
     used = on_lines[::stride]
     n = used.size
     min_inliers = max(10.0, min_inlier_share * n)
-    first_at = _first_at_or_after(beam_index)
     pose = seed.copy()
     history = np.empty((iterations, 3))
     hessian = np.zeros((3, 3))
@@ -846,12 +770,8 @@ def point_to_line_refinement(
             if moved:
                 if searched:
                     j = match[k]
-                elif k > 0:
-                    j = match[k - 1]  # the previous point's beam, a beam or two away
-                else:
-                    b = source_bearings[i] + pose[2]
-                    b = (b + math.pi) % TWO_PI - math.pi
-                    j = _nearest_in_bearing(b, bearings, closed, first_at, beam_start, beam_step)
+                else:  # the previous point's beam, a beam or two away (the first: any beam)
+                    j = match[k - 1] if k > 0 else 0
                 j = _walk_to_nearest(mx, my, j, beam_unit)
                 match[k] = j
                 nx, ny = target_normal[j, 0], target_normal[j, 1]
