@@ -11,6 +11,10 @@
 
 Errors (a missing or malformed file, a bad argument) print one line naming the problem to
 stderr and exit with status 2; stdout carries nothing but what a command is asked to print.
+Anything else is a bug in the package: it is reported as an internal error in one line, with
+exit status 3 (``--debug`` shows the traceback). Every output is checked before any work (its
+directory exists, it is not an input, no two outputs are one file) and written whole or not at
+all (:func:`ladar_core.io.errors.atomic_output`).
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ import json
 import math
 import sys
 import time
+import traceback
 from pathlib import Path
 
 import numpy as np
@@ -35,6 +40,7 @@ from .io import (
     write_carmen,
     write_tum,
 )
+from .io.errors import check_outputs
 from .io.rosbag import read_rosbag_scans
 from .io.tum import quaternions_from_euler
 from .loops import close_loops
@@ -57,6 +63,15 @@ __all__ = ["main"]
 
 class CommandError(Exception):
     """A problem to report in one line with exit status 2."""
+
+
+USER_ERRORS = (CommandError, FileFormatError, ValueError, OSError)
+"""What the commands report as the user's problem (exit status 2): a bad argument or option
+(:class:`CommandError`, and the ``ValueError`` the library documents for arguments it refuses), a
+file that cannot be read as its format (:class:`~ladar_core.io.FileFormatError`), a file that
+cannot be opened or written (``OSError``). Anything else is an internal error (exit status 3)."""
+
+USAGE_ERROR, INTERNAL_ERROR = 2, 3
 
 
 def _scene(spec: str):
@@ -106,21 +121,45 @@ def _mount(text: str) -> tuple[float, float, float]:
     return x, y, math.radians(yaw_deg)
 
 
-def _non_negative(text: str) -> float:
-    value = float(text)
-    if not (math.isfinite(value) and value >= 0):
-        raise argparse.ArgumentTypeError(f"expected a non-negative number, got {text!r}")
+def _number(text: str, what: str, accept) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and accept(value)):
+        raise argparse.ArgumentTypeError(f"expected {what}, got {_quoted(text)}")
     return value
+
+
+def _non_negative(text: str) -> float:
+    return _number(text, "a non-negative number", lambda v: v >= 0)
 
 
 def _positive(text: str) -> float:
-    value = float(text)
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    return _number(text, "a positive number", lambda v: v > 0)
+
+
+def _probability(text: str) -> float:
+    return _number(text, "a probability in [0, 1)", lambda v: 0 <= v < 1)
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {_quoted(text)}")
     return value
 
 
+def _quoted(text: str, limit: int = 40) -> str:
+    """``text`` quoted for a message, cut to ``limit`` characters."""
+    return repr(text if len(text) <= limit else text[:limit] + "…")
+
+
 def _cmd_simulate(args) -> int:
+    check_outputs([args.output, args.truth], inputs=[args.scene, args.trajectory])
     scene = _scene(args.scene)
     trajectory = _trajectory(args.trajectory, args.mode)
     sensor = get_sensor(args.sensor)
@@ -168,29 +207,46 @@ def _is_bag(path: Path) -> bool:
     return path.suffix in (".bag", ".db3", ".mcap") or path.is_dir()
 
 
+_CARMEN_ONLY = ("fov_deg", "max_range")
+_BAG_ONLY = ("topic", "order")
+
+
 def _read_scans(args) -> ScanSequence:
     """The scans of a CARMEN log or a ROS bag, bad records skipped and reported."""
-    if _is_bag(args.log):
-        scans, skipped = read_rosbag_scans(args.log, topic=args.topic, strict=False)
+    bag = _is_bag(args.log)
+    for name in _CARMEN_ONLY if bag else _BAG_ONLY:
+        if getattr(args, name) is not None:
+            kind = "CARMEN logs" if bag else "ROS bags"
+            raise CommandError(f"--{name.replace('_', '-')} applies to {kind} only")
+    if bag:
+        scans, skipped = read_rosbag_scans(
+            args.log, topic=args.topic, strict=False, order=args.order or "stamp"
+        )
         unit = "message"
     else:
-        if args.topic is not None:
-            raise CommandError("--topic applies to ROS bags only")
-        log = read_carmen(args.log, strict=False, fov_deg=args.fov_deg)
+        log = read_carmen(args.log, strict=False, fov_deg=args.fov_deg, max_range=args.max_range)
         scans, skipped, unit = log.scans, log.skipped, "line"
+        if getattr(log, "no_return_source", "none") not in ("argument", "ROBOTLASER1", "none"):
+            _say(
+                f"{args.log}: FLASER readings at or above {log.no_return:g} m are no return "
+                f"({log.no_return_source}; --max-range sets it)"
+            )
     if skipped:
         first = "; ".join(f"{unit} {s.line}: {s.reason}" for s in skipped[:3])
         _say(f"{args.log}: skipped {len(skipped)} bad {unit}(s) ({first})")
-    reversals = len(scans.time_reversals)
-    if reversals:
+    steps = np.diff(scans.times)
+    backwards, repeated = int(np.count_nonzero(steps < 0)), int(np.count_nonzero(steps == 0))
+    if backwards or repeated:
         _say(
-            f"{args.log}: {reversals} scan(s) stamped earlier than the scan before them; "
-            "they are processed in file order and written with their own stamps"
+            f"{args.log}: {backwards} scan(s) stamped earlier than the scan before them, "
+            f"{repeated} with the same stamp; they are matched in file order and the poses "
+            "written sorted by time"
         )
     return scans
 
 
 def _cmd_odometry(args) -> int:
+    check_outputs([args.output], inputs=[args.log])
     scans = _read_scans(args)
     if args.scan_period is not None:
         scans = ScanSequence(dataclasses.replace(s, scan_period=args.scan_period) for s in scans)
@@ -227,7 +283,8 @@ def _cmd_odometry(args) -> int:
             closure = close_loops(scans, result, progress=lambda node: bar.update(node + 1 - bar.n))
         result = dataclasses.replace(result, poses=closure.poses)
     poses = result.poses_at_all_scans(len(scans))
-    write_tum(args.output, scans.times, poses)
+    order = np.argsort(scans.times, kind="stable")
+    write_tum(args.output, scans.times[order], poses[order])
     reasons = ", ".join(f"{n} x {why}" for why, n in result.reasons.most_common(3))
     _say(
         f"{len(scans)} scans, {len(result.indices)} matched with {args.method} in "
@@ -276,7 +333,7 @@ def _cmd_evaluate(args) -> int:
         errors = run_errors(estimate.times, estimate.poses_2d(), truth.times, truth.poses_2d())
         report = {"estimate": str(args.estimate), "truth": str(args.truth), "run": errors.summary()}
     if args.json:
-        print(json.dumps(report, indent=2, allow_nan=True))
+        print(json.dumps(_finite_or_null(report), indent=2, allow_nan=False))
         return 0
     for key, values in report.items():
         if not isinstance(values, dict):
@@ -303,6 +360,17 @@ def _cmd_evaluate(args) -> int:
     return 0
 
 
+def _finite_or_null(value):
+    """``value`` with every non-finite float replaced by ``None`` (JSON has no NaN)."""
+    if isinstance(value, dict):
+        return {key: _finite_or_null(item) for key, item in value.items()}
+    if isinstance(value, list | tuple):
+        return [_finite_or_null(item) for item in value]
+    if isinstance(value, float | np.floating) and not math.isfinite(value):
+        return None
+    return value
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="ladar",
@@ -310,9 +378,14 @@ def _parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"ladar {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument(
+        "--debug", action="store_true", help="show the traceback of an internal error"
+    )
 
     sim = commands.add_parser(
         "simulate",
+        parents=[common],
         help="simulate a laser log along a trajectory",
         description=(
             "Simulate the scans of a laser moving along a trajectory through a scene and write "
@@ -357,10 +430,15 @@ def _parser() -> argparse.ArgumentParser:
         "the vehicle's roll and pitch tilting the scan (profiles 1-4 fly the "
         "quadrotor; a planar trajectory is flown level at 1.5 m)",
     )
-    sim.add_argument("--seed", type=int, default=0, help="seed of the random generator")
+    sim.add_argument(
+        "--seed",
+        type=_count,
+        default=0,
+        help="seed of the random generator (a non-negative integer)",
+    )
     sim.add_argument(
         "--dropout",
-        type=_non_negative,
+        type=_probability,
         default=0.0,
         metavar="P",
         help="probability that a beam returns nothing",
@@ -395,6 +473,7 @@ def _parser() -> argparse.ArgumentParser:
 
     odo = commands.add_parser(
         "odometry",
+        parents=[common],
         help="estimate poses along a laser log by scan matching",
         description=(
             "Match the scans of a CARMEN log (FLASER or ROBOTLASER1) and write one TUM pose per "
@@ -410,6 +489,13 @@ def _parser() -> argparse.ArgumentParser:
     )
     odo.add_argument(
         "--topic", default=None, help="LaserScan topic of a bag (default: its only LaserScan topic)"
+    )
+    odo.add_argument(
+        "--order",
+        choices=("stamp", "record"),
+        default=None,
+        help="bags: match the scans in the order of their header stamps (default: what the "
+        "sensor measured) or of the bag's record times (also their stamps)",
     )
     odo.add_argument(
         "-o",
@@ -461,6 +547,14 @@ def _parser() -> argparse.ArgumentParser:
         help="field of view of FLASER scans (default 180)",
     )
     odo.add_argument(
+        "--max-range",
+        type=_positive,
+        default=None,
+        metavar="M",
+        help="FLASER readings at or above this range are no return (default: from the log's "
+        "PARAM lines, else the scanner's saturation value, the repeated top reading)",
+    )
+    odo.add_argument(
         "--scan-period",
         type=_non_negative,
         default=None,
@@ -472,6 +566,7 @@ def _parser() -> argparse.ArgumentParser:
 
     ev = commands.add_parser(
         "evaluate",
+        parents=[common],
         help="score an estimated trajectory",
         description=(
             "Score a TUM trajectory with the relation metric of Kummerle et al. (2009) against a "
@@ -503,18 +598,34 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    """Run the ``ladar`` command; returns the exit status."""
-    parser = _parser()
-    args = parser.parse_args(argv)
+    """Run the ``ladar`` command; returns the exit status (0, 2 for the user's error, 3 for an
+    internal one)."""
+    args = _parser().parse_args(argv)
     try:
         return args.run(args)
-    except (CommandError, FileFormatError, FileNotFoundError, ValueError, KeyError) as exc:
-        message = exc.args[0] if isinstance(exc, KeyError) and exc.args else str(exc)
-        print(f"ladar {args.command}: error: {message}", file=sys.stderr)
-        return 2
-    except OSError as exc:
-        print(f"ladar {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+    except USER_ERRORS as exc:
+        print(f"ladar {args.command}: error: {_one_line(exc)}", file=sys.stderr)
+        return USAGE_ERROR
+    except MemoryError:
+        print(f"ladar {args.command}: error: out of memory", file=sys.stderr)
+        return USAGE_ERROR
+    except Exception as exc:
+        if args.debug:
+            traceback.print_exc()
+        print(
+            f"ladar {args.command}: internal error (a bug, please report it): "
+            f"{type(exc).__name__}: {_one_line(exc)}"
+            + ("" if args.debug else " (--debug shows where)"),
+            file=sys.stderr,
+        )
+        return INTERNAL_ERROR
+
+
+def _one_line(exc: BaseException, limit: int = 300) -> str:
+    """The first line of an exception's message, at most ``limit`` characters."""
+    lines = str(exc).strip().splitlines() or [type(exc).__name__]
+    text = lines[0]
+    return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
 if __name__ == "__main__":

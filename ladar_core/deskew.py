@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from .frames import compose, inverse
+from .frames import compose, inverse, wrap_angle
 from .scan import Scan
 
 __all__ = ["deskew", "pose_after"]
@@ -70,6 +70,7 @@ def deskew(scan: Scan, velocity) -> Scan:
     if scan.scan_period == 0 or not np.any(velocity) or len(scan) == 0:
         return scan
     start_from_beam = pose_after(velocity, scan.beam_times - scan.time)
+    turn_in_sweep = float(start_from_beam[-1, 2])
     mount = scan.sensor_pose
     # sensor-at-start <- vehicle-at-start <- vehicle-at-beam <- sensor-at-beam
     sensor_start_from_beam = compose(compose(inverse(mount), start_from_beam), mount)
@@ -81,15 +82,26 @@ def deskew(scan: Scan, velocity) -> Scan:
     x = c * px - s * py + sensor_start_from_beam[:, 0]
     y = s * px + c * py + sensor_start_from_beam[:, 1]
     bearing = np.where(valid, np.arctan2(y, x), a + sensor_start_from_beam[:, 2])
-    first = a[0]
-    span = 2.0 * math.pi if scan.is_full_turn else 4.0 * math.pi
-    bearing = first + np.mod(bearing - first, span) if scan.is_full_turn else bearing
+    if scan.is_full_turn:
+        first = a[0]
+        bearing = first + np.mod(bearing - first, 2.0 * math.pi)
+    else:
+        # Within half a turn of the arc's middle: a scan that does not face backwards (its
+        # middle at 0) keeps arctan2's values; one that does is not cut at +-pi.
+        middle = 0.5 * (a[0] + a[-1])
+        off = np.abs(bearing - middle) > math.pi
+        bearing = np.where(off, middle + wrap_angle(bearing - middle), bearing)
     ranges = np.where(valid, np.hypot(x, y), scan.ranges)
     order = np.argsort(bearing, kind="stable")
     bearing = bearing[order]
     # Equal bearings (two returns in one direction) are nudged apart to keep them increasing.
     tiny = np.spacing(np.abs(bearing).max() + 1.0) * 4.0
     bearing = np.maximum.accumulate(bearing + tiny * np.arange(bearing.size))
+    if bearing[-1] - bearing[0] > 2.0 * math.pi:
+        raise ValueError(
+            f"Cannot compensate a scan for a turn of {math.degrees(turn_in_sweep):.0f} deg "
+            f"during its {scan.scan_period:g} s sweep: its beams would cover more than a turn"
+        )
     return Scan(
         ranges=ranges[order],
         angles=bearing,

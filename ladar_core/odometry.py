@@ -216,13 +216,15 @@ class OdometryResult:
     def scan_velocities(self) -> np.ndarray:
         """Each used scan's velocity during its own acquisition, shape (K, 3): the step to the
         next used scan over the time between them, ``(vx, vy, omega)`` in the scan's frame, m/s
-        and rad/s (the last scan keeps the one before; a step with no time passing counts the
-        typical interval). What :func:`ladar_core.deskew.deskew` needs."""
+        and rad/s (the last scan keeps the one before; a step stamped less than half the typical
+        interval after the one before, as after a time stamp that stepped back, counts the
+        typical interval: it would make a jitter of the clock a huge speed). What
+        :func:`ladar_core.deskew.deskew` needs."""
         own = np.zeros((self.indices.size, 3))
         if self.indices.size > 1:
             dts = np.diff(self.times)
             typical = float(np.median(dts[dts > 0])) if np.any(dts > 0) else 1.0
-            dts = np.where(dts > 0, dts, typical)
+            dts = np.where(dts > 0.5 * typical, dts, typical)
             own[:-1] = relative(self.poses[:-1], self.poses[1:]) / dts[:, None]
             own[-1] = own[-2]
         return own
@@ -276,6 +278,8 @@ def select_scans(times, *, stride: int | None = None, rate: float | None = None)
         if nxt >= n:
             break
         nxt = max(nxt, chosen[-1] + 1)
+        if nxt >= n:
+            break
         chosen.append(nxt)
         last = clock[nxt]
     return np.array(chosen)

@@ -360,7 +360,7 @@ def test_odometry_on_a_bz2_truncated_before_any_scan_exits_2(tmp_path):
     assert not (tmp_path / "cut.tum").exists()
 
 
-def test_odometry_keeps_backward_time_stamps_in_file_order_and_says_so(tmp_path):
+def test_odometry_matches_backward_time_stamps_in_file_order_and_writes_them_sorted(tmp_path):
     log = _lms_log(tmp_path)
     lines = log.read_text().splitlines()
     k = next(i for i, line in enumerate(lines) if line.startswith("FLASER")) + 10
@@ -368,18 +368,27 @@ def test_odometry_keeps_backward_time_stamps_in_file_order_and_says_so(tmp_path)
     a[-3], b[-3] = b[-3], a[-3]  # swap the ipc_timestamps of two consecutive scans
     lines[k], lines[k + 1] = " ".join(a), " ".join(b)
     log.write_text("\n".join(lines) + "\n")
-    out = tmp_path / "est.tum"
+    out, in_order = tmp_path / "est.tum", tmp_path / "in-order.tum"
     result = _ladar("odometry", log, "-o", out, "--method", "thesis")
     assert result.returncode == 0, result.stderr
-    assert "1 scan(s) stamped earlier than the scan before them" in result.stderr
+    assert "1 scan(s) stamped earlier than the scan before them, 0 with the same stamp" in (
+        result.stderr
+    )
     estimate = read_tum(out)
-    np.testing.assert_allclose(estimate.times, read_carmen(log).times, atol=1e-6)
-    assert np.count_nonzero(np.diff(estimate.times) < 0) == 1
-    # Errors along a run need increasing stamps: refused with a message, not a traceback.
-    refused = _ladar("evaluate", out, "--truth", out)
-    assert refused.returncode == 2
-    assert "time stamps must increase" in refused.stderr
-    assert "Traceback" not in refused.stderr
+    times = read_carmen(log).times
+    np.testing.assert_allclose(estimate.times, np.sort(times), atol=1e-6)
+    assert np.all(np.diff(estimate.times) > 0)  # what evo's --full_check asks
+    # The rows are the scans' own poses: the swapped pair's rows change places, the rest not.
+    lines[k], lines[k + 1] = lines[k + 1], lines[k]
+    log.write_text("\n".join(lines) + "\n")
+    assert _ladar("odometry", log, "-o", in_order, "--method", "thesis").returncode == 0
+    reference = read_tum(in_order)
+    assert not np.allclose(estimate.positions, reference.positions)
+    j = int(np.flatnonzero(np.diff(times) < 0)[0])
+    # Matching in file order differs from matching the swapped file only by the swap itself.
+    assert np.abs(estimate.positions[:j] - reference.positions[:j]).max() < 1e-9
+    # A sorted file is what errors along a run need: accepted.
+    assert _ladar("evaluate", out, "--truth", out).returncode == 0
 
 
 def test_evaluate_relations_with_bad_rows_strict_and_lenient(tmp_path):

@@ -1,14 +1,17 @@
-"""The error every reader raises, and opening (possibly compressed) text files."""
+"""The error every reader raises, opening (possibly compressed) text files, and writing them
+safely: whole or not at all, never over an input."""
 
 from __future__ import annotations
 
 import bz2
+import contextlib
 import gzip
 import os
-from collections.abc import Iterator
+import tempfile
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 
-__all__ = ["FileFormatError", "numbered_lines", "open_text"]
+__all__ = ["FileFormatError", "atomic_output", "check_outputs", "numbered_lines", "open_text"]
 
 
 class FileFormatError(ValueError):
@@ -35,6 +38,10 @@ class FileFormatError(ValueError):
 def open_text(path, mode: str = "r"):
     """Open a text file, transparently (de)compressing ``.bz2`` and ``.gz``.
 
+    A file opened for writing is written whole or not at all (:func:`atomic_output`): the text
+    goes to a temporary file beside it, renamed into place when the file is closed without an
+    error.
+
     Parameters
     ----------
     path : str or os.PathLike
@@ -43,15 +50,126 @@ def open_text(path, mode: str = "r"):
     Raises
     ------
     FileNotFoundError
-        When reading a file that does not exist.
+        When reading a file that does not exist, or writing into a directory that does not.
     """
-    path = Path(os.fspath(path))
+    if mode == "w":
+        return _atomic_text(path)
+    if mode != "r":
+        raise ValueError(f"Expected mode 'r' or 'w', got {mode!r}")
+    return _open_text(Path(os.fspath(path)), "r")
+
+
+def _open_text(path: Path, mode: str, name: Path | None = None):
+    """``path`` opened as text, compressed as the suffix of ``name`` (default ``path``) says."""
     kwargs = {"encoding": "utf-8", "errors": "replace"} if mode == "r" else {"encoding": "utf-8"}
-    if path.suffix == ".bz2":
+    suffix = (name or path).suffix
+    if suffix == ".bz2":
         return bz2.open(path, mode + "t", **kwargs)
-    if path.suffix == ".gz":
+    if suffix == ".gz":
         return gzip.open(path, mode + "t", **kwargs)
     return open(path, mode, newline="\n" if mode == "w" else None, **kwargs)
+
+
+@contextlib.contextmanager
+def _atomic_text(path):
+    with atomic_output(path) as temporary:
+        with _open_text(temporary, "w", name=Path(os.fspath(path))) as handle:
+            yield handle
+
+
+@contextlib.contextmanager
+def atomic_output(path) -> Iterator[Path]:
+    """A temporary path to write ``path`` to, renamed over ``path`` when the block succeeds.
+
+    The temporary file lies in the directory of ``path`` (of its target, when ``path`` is a
+    symbolic link: the link is kept and the file it names replaced), so the rename is atomic: a
+    reader never sees half a file, and a failed or interrupted write leaves what was there
+    before. The file gets the permissions a new file would get (the umask applies).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+
+    Yields
+    ------
+    pathlib.Path
+        Where to write.
+
+    Raises
+    ------
+    FileNotFoundError
+        When the directory does not exist.
+    IsADirectoryError
+        When ``path`` is a directory.
+    """
+    target = Path(os.path.realpath(os.fspath(path)))
+    if target.is_dir():
+        raise IsADirectoryError(f"{os.fspath(path)}: is a directory, not a file to write")
+    if not target.parent.is_dir():
+        raise FileNotFoundError(f"{os.fspath(path)}: directory {target.parent} does not exist")
+    fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent)
+    os.close(fd)
+    temporary = Path(name)
+    try:
+        yield temporary
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(temporary, 0o666 & ~umask)
+        os.replace(temporary, target)
+    except BaseException:
+        temporary.unlink(missing_ok=True)
+        raise
+
+
+def check_outputs(outputs: Iterable, inputs: Iterable = ()) -> None:
+    """Refuse, before any work, outputs that would be lost or would clobber an input.
+
+    Parameters
+    ----------
+    outputs : iterable of str or os.PathLike or None
+        Files to be written (``None`` entries are ignored).
+    inputs : iterable of str or os.PathLike or None
+        Files (or bag directories) to be read.
+
+    Raises
+    ------
+    ValueError
+        When an output is the same file as an input (after resolving links, also through
+        another name of the same file) or as another output.
+    FileNotFoundError
+        When an output's directory does not exist.
+    IsADirectoryError
+        When an output is an existing directory.
+    PermissionError
+        When an output's directory cannot be written.
+    """
+    seen: dict[str, str] = {}
+    read = [Path(os.fspath(p)) for p in inputs if p is not None]
+    for output in (Path(os.fspath(p)) for p in outputs if p is not None):
+        target = Path(os.path.realpath(output))
+        for source in read:
+            if _same_file(target, source):
+                raise ValueError(f"output {output} is the input {source}; it would be overwritten")
+        if str(target) in seen:
+            raise ValueError(f"outputs {seen[str(target)]} and {output} are the same file")
+        seen[str(target)] = str(output)
+        if target.is_dir():
+            raise IsADirectoryError(f"output {output} is a directory, not a file to write")
+        if not target.parent.is_dir():
+            raise FileNotFoundError(f"output {output}: directory {target.parent} does not exist")
+        if not os.access(target.parent, os.W_OK | os.X_OK):
+            raise PermissionError(f"output {output}: directory {target.parent} is not writable")
+
+
+def _same_file(target: Path, source: Path) -> bool:
+    """Whether writing ``target`` would replace ``source`` or a file inside it (a bag folder)."""
+    real = Path(os.path.realpath(source))
+    if target == real or real in target.parents:
+        return True
+    try:
+        return target.exists() and os.path.samefile(target, real)
+    except OSError:
+        return False
 
 
 def numbered_lines(path, handle) -> Iterator[tuple[int, str]]:
