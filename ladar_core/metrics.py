@@ -144,16 +144,18 @@ class RelationErrors:
         )
 
     def summary(self) -> dict:
-        """Mean and standard deviation of both errors (metres and degrees) and the counts."""
+        """Mean and standard deviation of both errors (metres and degrees) and the counts.
+
+        With no relations, the means and deviations are ``None`` (JSON ``null``), never NaN.
+        """
         if len(self) == 0:
-            nan = float("nan")
             return {
                 "relations": 0,
                 "missing": self.missing,
-                "translation_mean_m": nan,
-                "translation_std_m": nan,
-                "rotation_mean_deg": nan,
-                "rotation_std_deg": nan,
+                "translation_mean_m": None,
+                "translation_std_m": None,
+                "rotation_mean_deg": None,
+                "rotation_std_deg": None,
             }
         rotation = np.degrees(self.rotation)
         return {
@@ -164,6 +166,51 @@ class RelationErrors:
             "rotation_mean_deg": float(rotation.mean()),
             "rotation_std_deg": float(rotation.std()),
         }
+
+
+def _repeated_stamps(times: np.ndarray, poses: np.ndarray, what: str, decimals=None):
+    """The rows to keep of an estimate whose stamps must be distinct: all of them, less the
+    repeats of a row with the same stamp (to ``decimals``, when given) and the same pose.
+
+    Raises
+    ------
+    ValueError
+        When a stamp repeats with a different pose, naming the first such stamp and how many.
+    """
+    key = times if decimals is None else np.round(times, decimals)
+    stamps, first, inverse, counts = np.unique(
+        key, return_index=True, return_inverse=True, return_counts=True
+    )
+    if stamps.size == key.size:
+        return np.arange(key.size)
+    inverse = inverse.reshape(-1)
+    differs = np.any(poses != poses[first[inverse]], axis=1)
+    if np.any(differs):
+        bad = np.unique(inverse[differs])
+        worst = bad[np.argmin(first[bad])]
+        raise ValueError(
+            f"{what} has {bad.size} time stamp(s) repeated with different poses, the first "
+            f"{times[first[worst]]:.6f} s ({counts[worst]} rows); its stamps must be distinct"
+        )
+    return np.sort(first)
+
+
+def _distinct_rows(times, poses, what: str):
+    """``times`` and ``poses`` less the rows that repeat an earlier row's stamp and pose
+    (unchanged when they are not finite arrays of matching shapes, for the trajectory to say
+    so); raises on a stamp repeated with a different pose."""
+    times = np.asarray(times, dtype=float)
+    poses = np.asarray(poses, dtype=float)
+    usable = (
+        times.ndim == 1
+        and poses.shape == (times.size, 3)
+        and np.all(np.isfinite(times))
+        and np.all(np.isfinite(poses))
+    )
+    if not usable:
+        return times, poses
+    keep = _repeated_stamps(times, poses, what)
+    return (times, poses) if keep.size == times.size else (times[keep], poses[keep])
 
 
 def _stamp_index(times: np.ndarray) -> dict:
@@ -192,7 +239,8 @@ def relation_errors(times, poses, relations: Relations) -> RelationErrors:
     ----------
     times : array_like, shape (N,)
         Time stamps of the estimate (in any order; matched to the relations' stamps to the
-        microsecond, as CARMEN prints them).
+        microsecond, as CARMEN prints them). Distinct to the microsecond: a row that repeats
+        another's stamp and pose counts once.
     poses : array_like, shape (N, 3)
         Estimated poses ``(x, y, theta)``.
     relations : Relations
@@ -200,11 +248,20 @@ def relation_errors(times, poses, relations: Relations) -> RelationErrors:
     Returns
     -------
     RelationErrors
+
+    Raises
+    ------
+    ValueError
+        On poses of the wrong shape, or a stamp repeated with a different pose (which of the
+        two poses to score would depend on the order of the rows).
     """
     times = np.asarray(times, dtype=float)
     poses = check_poses(poses, "poses")
     if poses.shape != (times.size, 3):
         raise ValueError(f"Expected poses with shape ({times.size}, 3), got {poses.shape}")
+    if not np.all(np.isfinite(times)):
+        raise ValueError("Expected finite time stamps of the estimate")
+    _repeated_stamps(times, poses, "the estimate", _STAMP_DECIMALS)
     i1, i2 = _relation_indices(times, relations)
     found = (i1 >= 0) & (i2 >= 0)
     a, b = i1[found], i2[found]
@@ -310,8 +367,8 @@ def relation_trajectory(
     Raises
     ------
     ValueError
-        For poses of the wrong shape, non-positive sigmas, or when no relation joins two of
-        the stamps (nothing to glue).
+        For poses of the wrong shape, a stamp repeated with a different pose, non-positive
+        sigmas, or when no relation joins two of the stamps (nothing to glue).
     """
     times = np.asarray(times, dtype=float)
     poses = check_poses(poses, "poses")
@@ -319,6 +376,9 @@ def relation_trajectory(
         raise ValueError(
             f"Expected at least 2 poses with shape ({times.size}, 3), got {poses.shape}"
         )
+    if not np.all(np.isfinite(times)):
+        raise ValueError("Expected finite time stamps of the estimate")
+    _repeated_stamps(times, poses, "the estimate", _STAMP_DECIMALS)
     if not (relation_sigma > 0 and relation_sigma_rotation_deg > 0):
         raise ValueError("relation_sigma and relation_sigma_rotation_deg must be positive")
     i1, i2 = _relation_indices(times, relations)
@@ -367,8 +427,14 @@ class RunErrors:
     rpe_span: float
 
     def summary(self) -> dict:
-        """Final, largest and RMS errors per axis, drift per minute and the relative pose error."""
+        """Final, largest and RMS errors per axis, drift per minute and the relative pose error.
+
+        What a run cannot tell is ``None`` (JSON ``null``), never NaN: the drift of a run of one
+        pose (no duration), the relative pose error when no pose has one ``rpe_span`` later
+        (``rpe_..._pairs`` counts the pairs it is averaged over).
+        """
         minutes = (self.times[-1] - self.times[0]) / 60.0
+        pairs = int(self.rpe_translation.size)
         position = np.hypot(self.error[:, 0], self.error[:, 1])
         heading = np.degrees(np.abs(self.error[:, 2]))
         final = self.error[-1]
@@ -384,16 +450,17 @@ class RunErrors:
             "rms_x_m": float(np.sqrt(np.mean(self.error[:, 0] ** 2))),
             "rms_y_m": float(np.sqrt(np.mean(self.error[:, 1] ** 2))),
             "rms_heading_deg": float(np.sqrt(np.mean(heading**2))),
-            "position_drift_m_per_min": float(position[-1] / minutes) if minutes > 0 else math.nan,
-            "heading_drift_deg_per_min": float(heading[-1] / minutes) if minutes > 0 else math.nan,
+            "position_drift_m_per_min": float(position[-1] / minutes) if minutes > 0 else None,
+            "heading_drift_deg_per_min": float(heading[-1] / minutes) if minutes > 0 else None,
+            f"rpe_{self.rpe_span:g}s_pairs": pairs,
             f"rpe_{self.rpe_span:g}s_translation_mean_m": float(np.mean(self.rpe_translation))
-            if self.rpe_translation.size
-            else math.nan,
+            if pairs
+            else None,
             f"rpe_{self.rpe_span:g}s_rotation_mean_deg": float(
                 np.degrees(np.mean(self.rpe_rotation))
             )
-            if self.rpe_rotation.size
-            else math.nan,
+            if pairs
+            else None,
         }
         return out
 
@@ -420,12 +487,25 @@ def run_errors(times, poses, truth_times, truth_poses, *, rpe_span: float = 1.0)
     Raises
     ------
     ValueError
-        If the stamps do not increase, or the estimate reaches outside the truth.
+        If the stamps do not increase (a row that repeats another's stamp and pose counts
+        once; a stamp repeated with a different pose is refused, naming it), or the estimate
+        reaches outside the truth (saying both spans and how many estimate stamps have no
+        truth).
     """
-    from .trajectory import Trajectory2D
+    from .trajectory import _TIME_TOLERANCE, Trajectory2D
 
-    estimate = Trajectory2D(times, poses, name="estimate")
-    truth = Trajectory2D(truth_times, truth_poses, name="truth").interpolate(estimate.times)
+    estimate = Trajectory2D(*_distinct_rows(times, poses, "the estimate"), name="estimate")
+    truth = Trajectory2D(*_distinct_rows(truth_times, truth_poses, "the truth"), name="truth")
+    early = estimate.times < truth.start - _TIME_TOLERANCE
+    late = estimate.times > truth.end + _TIME_TOLERANCE
+    if np.any(early | late):
+        raise ValueError(
+            f"the estimate ({len(estimate)} poses, {estimate.start:.6f}-{estimate.end:.6f} s) "
+            f"reaches outside the truth ({len(truth)} poses, {truth.start:.6f}-{truth.end:.6f} "
+            f"s): {int(np.sum(early | late))} estimate stamps have no truth "
+            f"({int(early.sum())} before it, {int(late.sum())} after it)"
+        )
+    truth = truth.interpolate(estimate.times)
     anchored_truth = relative(truth[0], truth)
     anchored_estimate = relative(estimate.poses[0], estimate.poses)
     error = anchored_estimate - anchored_truth

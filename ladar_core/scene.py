@@ -44,10 +44,22 @@ import math
 
 import numpy as np
 
-__all__ = ["BUILTIN_SCENES", "SCENE_SCHEMA", "SCENE_VERSION", "Scene2D", "builtin_scene"]
+__all__ = [
+    "BUILTIN_SCENES",
+    "MAX_COORDINATE",
+    "SCENE_SCHEMA",
+    "SCENE_VERSION",
+    "Scene2D",
+    "builtin_scene",
+]
 
 SCENE_SCHEMA = "ladar-scene"
 SCENE_VERSION = 1
+MAX_COORDINATE = 1e6
+"""Largest magnitude of a scene coordinate or radius, metres (1000 km). The ray casting
+multiplies coordinates together; far beyond this the products overflow and walls silently
+vanish from the scans (a wall to (1e308, 1e308) does), so a scene reaching beyond it is
+refused."""
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -70,8 +82,9 @@ class Scene2D:
     Raises
     ------
     ValueError
-        On wrong shapes, non-finite numbers, zero-length segments, non-positive radii or a scene
-        with nothing in it.
+        On wrong shapes, non-finite numbers, coordinates or radii larger than
+        :data:`MAX_COORDINATE` (1e6 m) in magnitude, zero-length segments, non-positive radii
+        or a scene with nothing in it.
     """
 
     segments: np.ndarray
@@ -85,6 +98,10 @@ class Scene2D:
         circles = np.array(self.circles, dtype=float).reshape(-1, 3)
         if not (np.all(np.isfinite(segments)) and np.all(np.isfinite(circles))):
             raise ValueError(f"scene {self.name!r}: expected finite coordinates")
+        _check_magnitude(
+            self.name, "segment", np.abs(segments).reshape(-1, 4).max(axis=1, initial=0)
+        )
+        _check_magnitude(self.name, "circle", np.abs(circles).max(axis=1, initial=0))
         lengths = np.linalg.norm(segments[:, 1] - segments[:, 0], axis=1)
         if np.any(lengths <= 0):
             i = int(np.flatnonzero(lengths <= 0)[0])
@@ -191,6 +208,18 @@ class Scene2D:
             name=str(doc.get("name", "scene")),
             description=str(doc.get("description", "")),
             segment_names=names,
+        )
+
+
+def _check_magnitude(scene: str, kind: str, largest: np.ndarray) -> None:
+    """Refuse the first primitive whose largest coordinate (or radius) in magnitude,
+    ``largest`` (K,), exceeds :data:`MAX_COORDINATE`."""
+    if np.any(largest > MAX_COORDINATE):
+        i = int(np.flatnonzero(largest > MAX_COORDINATE)[0])
+        what = "a coordinate or radius" if kind == "circle" else "a coordinate"
+        raise ValueError(
+            f"scene {scene!r}: {kind} {i} has {what} of {largest[i]:.3g} m; scene coordinates "
+            f"must lie within ±{MAX_COORDINATE:g} m (beyond that the ray casting overflows)"
         )
 
 

@@ -30,6 +30,7 @@ from .sensors import SensorModel
 from .trajectory import Trajectory2D, Trajectory3D
 
 __all__ = [
+    "MAX_SIMULATED_RANGES",
     "SimulatedRun",
     "SimulatedRun3D",
     "apply_range_errors",
@@ -38,6 +39,15 @@ __all__ = [
     "simulate_run_3d",
     "simulate_scan",
 ]
+
+MAX_SIMULATED_RANGES = 50_000_000
+"""The most ranges (scans x beams) :func:`simulate_run` and :func:`simulate_run_3d` simulate
+in one run: the arrays of a run take about 100 bytes per range in 2D and 330 in 3D, so at this
+limit about 5 and 17 GB. The longest runs of the book (a few minutes of a scanner) are tens of
+times smaller; a longer run is refused before anything is allocated."""
+
+_BYTES_PER_RANGE_2D = 100
+_BYTES_PER_RANGE_3D = 330
 
 
 @dataclasses.dataclass(frozen=True)
@@ -142,6 +152,15 @@ def scan_times(trajectory: Trajectory2D, sensor: SensorModel, rate: float | None
     numpy.ndarray, shape (N,)
         Seconds.
     """
+    rate, period, n_revolutions = _revolutions(trajectory, sensor, rate)
+    kept = np.unique(np.round(np.arange(0.0, n_revolutions * period, 1.0 / rate) / period))
+    revolution = kept[kept < n_revolutions]
+    return trajectory.start + revolution * period
+
+
+def _revolutions(trajectory, sensor: SensorModel, rate) -> tuple[float, float, int]:
+    """The output rate (Hz), the scan period (s) and how many whole revolutions of the mirror
+    fit in the trajectory, checked as :func:`scan_times` documents."""
     rate = sensor.scan_rate if rate is None else float(rate)
     if not (math.isfinite(rate) and 0 < rate <= sensor.scan_rate + 1e-9):
         raise ValueError(
@@ -156,9 +175,25 @@ def scan_times(trajectory: Trajectory2D, sensor: SensorModel, rate: float | None
             f"trajectory {trajectory.name!r} ({trajectory.duration:.3f} s) is shorter than one "
             f"scan of {sensor.name} ({period:.3f} s)"
         )
-    kept = np.unique(np.round(np.arange(0.0, n_revolutions * period, 1.0 / rate) / period))
-    revolution = kept[kept < n_revolutions]
-    return trajectory.start + revolution * period
+    return rate, period, n_revolutions
+
+
+def _check_size(trajectory, sensor: SensorModel, rate, bytes_per_range: int) -> None:
+    """Refuse, before allocating, a run of more than :data:`MAX_SIMULATED_RANGES` ranges."""
+    rate, period, n_revolutions = _revolutions(trajectory, sensor, rate)
+    # scan_times keeps one revolution per 1 / rate seconds, at most every one: this many, or
+    # one fewer.
+    n_scans = min(n_revolutions, math.ceil(n_revolutions * period * rate))
+    ranges = n_scans * sensor.n_beams
+    if ranges > MAX_SIMULATED_RANGES:
+        count = f"{n_scans:,}" if n_scans < 10**12 else f"{n_scans:.3g}"
+        raise ValueError(
+            f"trajectory {trajectory.name!r} ({trajectory.duration:.6g} s) would simulate "
+            f"{count} scans of {sensor.n_beams} beams at {rate:g} Hz ({ranges:.3g} ranges, "
+            f"about {ranges * bytes_per_range / 1e9:.3g} GB), more than the "
+            f"{MAX_SIMULATED_RANGES:.3g} of MAX_SIMULATED_RANGES; lower the rate or shorten "
+            "the trajectory"
+        )
 
 
 def _beam_rays(vehicle_poses: np.ndarray, mount: np.ndarray, angles: np.ndarray):
@@ -186,8 +221,10 @@ def _mount(sensor_pose) -> np.ndarray:
     return mount
 
 
-def _beam_times(trajectory, sensor: SensorModel, rate, in_scan_motion: bool):
-    """First-beam times (N,) of the scans and the time of every beam (N, n)."""
+def _beam_times(trajectory, sensor: SensorModel, rate, in_scan_motion: bool, bytes_per_range):
+    """First-beam times (N,) of the scans and the time of every beam (N, n), once the run is
+    known to be small enough (:data:`MAX_SIMULATED_RANGES`)."""
+    _check_size(trajectory, sensor, rate, bytes_per_range)
     starts = scan_times(trajectory, sensor, rate)
     offsets = sensor.beam_time_offsets() if in_scan_motion else np.zeros(sensor.n_beams)
     return starts, starts[:, None] + offsets[None, :]
@@ -256,10 +293,17 @@ def simulate_run(
     Returns
     -------
     SimulatedRun
+
+    Raises
+    ------
+    ValueError
+        On a trajectory shorter than one scan, a bad rate or bad noise settings, or a run of
+        more than :data:`MAX_SIMULATED_RANGES` ranges (scans x beams), refused before anything
+        is allocated.
     """
     noise_sigma = _noise(sensor, noise_sigma, dropout, rng)
     mount = _mount(sensor_pose)
-    starts, times = _beam_times(trajectory, sensor, rate, in_scan_motion)
+    starts, times = _beam_times(trajectory, sensor, rate, in_scan_motion, _BYTES_PER_RANGE_2D)
     angles = sensor.beam_angles()
     beam_poses = trajectory.interpolate(times)
     origins, directions = _beam_rays(beam_poses, mount, angles[None, :])
@@ -380,12 +424,14 @@ def simulate_run_3d(
     ValueError
         When the trajectory or the scanner leaves the scene's bounds (its horizontal bounding
         box, below the floor or above the ceiling), naming the first time it does; on a
-        trajectory shorter than one scan; or on bad noise settings.
+        trajectory shorter than one scan; on bad noise settings; or on a run of more than
+        :data:`MAX_SIMULATED_RANGES` ranges (scans x beams), refused before anything is
+        allocated.
     """
     noise_sigma = _noise(sensor, noise_sigma, dropout, rng)
     mount = _mount(sensor_pose)
     _check_inside(scene, trajectory.name, trajectory.times, trajectory.positions, "the vehicle is")
-    starts, times = _beam_times(trajectory, sensor, rate, in_scan_motion)
+    starts, times = _beam_times(trajectory, sensor, rate, in_scan_motion, _BYTES_PER_RANGE_3D)
     angles = sensor.beam_angles()
     positions, attitudes = trajectory.interpolate(times)  # (N, n, 3) each
     dcm = nav_from_body_dcm(attitudes[..., 0], attitudes[..., 1], attitudes[..., 2])

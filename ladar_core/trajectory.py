@@ -110,8 +110,8 @@ class Trajectory2D(TimeSpan):
         if np.any(steps <= 0):
             i = int(np.flatnonzero(steps <= 0)[0]) + 1
             raise ValueError(
-                f"trajectory time stamps must increase: t[{i}] = {times[i]:.6f} s after "
-                f"t[{i - 1}] = {times[i - 1]:.6f} s"
+                f"trajectory {self.name!r}: time stamps must increase: t[{i}] = {times[i]:.6f} s "
+                f"after t[{i - 1}] = {times[i - 1]:.6f} s"
             )
         poses[:, 2] = wrap_angle(poses[:, 2])
         for arr in (times, poses):
@@ -145,13 +145,13 @@ class Trajectory2D(TimeSpan):
         t = np.asarray(times, dtype=float)
         if not np.all(np.isfinite(t)):
             raise ValueError(f"Expected finite times to interpolate trajectory {self.name!r}")
-        outside = t.size and (
-            t.min() < self.start - _TIME_TOLERANCE or t.max() > self.end + _TIME_TOLERANCE
-        )
-        if outside:
+        outside = (t < self.start - _TIME_TOLERANCE) | (t > self.end + _TIME_TOLERANCE)
+        if np.any(outside):
+            away = t[outside]
             raise ValueError(
-                f"times {t.min():.6f}-{t.max():.6f} s lie outside trajectory "
-                f"{self.name!r} ({self.start:.6f}-{self.end:.6f} s)"
+                f"{away.size} of {t.size} times ({away.min():.6f}-{away.max():.6f} s; all "
+                f"{t.min():.6f}-{t.max():.6f} s) lie outside trajectory {self.name!r} "
+                f"({self.start:.6f}-{self.end:.6f} s)"
             )
         if len(self) == 1:
             return np.broadcast_to(self.poses[0], (*t.shape, 3)).copy()
@@ -201,7 +201,9 @@ class Trajectory3D(TimeSpan):
             raise ValueError(
                 f"Expected one attitude per position, got {positions.shape} and {attitudes.shape}"
             )
-        planar = Trajectory2D(self.times, np.column_stack([positions[:, :2], attitudes[:, 2]]))
+        planar = Trajectory2D(
+            self.times, np.column_stack([positions[:, :2], attitudes[:, 2]]), name=self.name
+        )
         attitudes[:, 2] = planar.poses[:, 2]
         for arr in (positions, attitudes):
             arr.setflags(write=False)

@@ -4,15 +4,20 @@
 A LaserScan's beams point at ``angle_min + i * angle_increment``. Following REP 117, ``+inf``
 means no return within range, ``-inf`` an object too close, NaN an invalid measurement, and any
 value outside ``[range_min, range_max]`` is to be discarded: all of these become invalid returns
-of the :class:`~ladar_core.scan.Scan` (``range_max`` itself stays valid). A scan's time stamp is
-its header stamp; ``scan_time`` is the sweep's duration. A negative ``angle_increment`` (a
-clockwise scanner) is turned into increasing angles by reversing the beams. Messages come in
-the bag's time order (a bag sorts by receive time; a CARMEN log written to a bag comes back in
-time-stamp order where its stamps step backwards).
+of the :class:`~ladar_core.scan.Scan` (``range_max`` itself stays valid). ``scan_time`` is the
+sweep's duration. A negative ``angle_increment`` (a clockwise scanner) is turned into increasing
+angles by reversing the beams.
+
+Every message carries two times: its header stamp, when the driver says the sensor measured
+the scan, and its record time, when the recorder received it. :func:`read_rosbag_scans` orders
+and stamps the scans by the header stamps by default (``order="stamp"``), or by the record times
+(``order="record"``) for bags whose drivers leave the stamps at zero or stamp them from a wrong
+clock.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from pathlib import Path
@@ -23,9 +28,20 @@ from ..scan import Scan, ScanSequence
 from .carmen import SkippedLine
 from .errors import FileFormatError
 
-__all__ = ["LASER_SCAN_TYPES", "read_rosbag_scans", "write_rosbag_scans"]
+__all__ = ["LASER_SCAN_TYPES", "ORDERS", "read_rosbag_scans", "write_rosbag_scans"]
 
 LASER_SCAN_TYPES = ("sensor_msgs/msg/LaserScan", "sensor_msgs/LaserScan")
+ORDERS = ("stamp", "record")
+"""The orders :func:`read_rosbag_scans` can put a bag's scans in."""
+
+_REASON_CHARS = 100
+_MALFORMED = "malformed LaserScan: "
+
+
+def _short(text, limit: int = _REASON_CHARS) -> str:
+    """``text`` on one line, at most ``limit`` characters."""
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
 def _scan_from_message(msg) -> Scan:
@@ -58,7 +74,32 @@ def _scan_from_message(msg) -> Scan:
     )
 
 
-def read_rosbag_scans(path, *, topic: str | None = None, strict: bool = True):
+def _unreadable(path: Path, bag: Path, exc: Exception) -> FileFormatError:
+    """One line on why ``rosbags`` could not open or read a bag: for a ROS 2 bag whose
+    ``metadata.yaml`` is broken, that file and, for invalid YAML, the line."""
+    metadata = bag / "metadata.yaml"
+    if bag.is_dir() and metadata.is_file():
+        from ruamel.yaml import YAML
+        from ruamel.yaml.error import YAMLError
+
+        try:
+            document = YAML(typ="safe").load(metadata.read_text(encoding="utf-8"))
+        except YAMLError as error:
+            mark = getattr(error, "problem_mark", None)
+            problem = getattr(error, "problem", None) or type(error).__name__
+            return FileFormatError(
+                metadata,
+                mark.line + 1 if mark is not None else None,
+                f"not valid YAML ({_short(problem)}); the bag's metadata is broken",
+            )
+        except (OSError, UnicodeDecodeError) as error:
+            return FileFormatError(metadata, None, f"cannot be read ({_short(error)})")
+        if "metadata" in str(exc) or not isinstance(document, dict):
+            return FileFormatError(metadata, None, f"broken ROS 2 bag metadata ({_short(exc)})")
+    return FileFormatError(path, None, f"not a readable ROS bag ({_short(exc)})")
+
+
+def read_rosbag_scans(path, *, topic: str | None = None, strict: bool = True, order: str = "stamp"):
     """Read the LaserScan messages of a ROS 1 (``.bag``) or ROS 2 (directory or ``.db3``/``.mcap``
     within one) bag.
 
@@ -69,20 +110,38 @@ def read_rosbag_scans(path, *, topic: str | None = None, strict: bool = True):
         The topic to read; by default the bag's only LaserScan topic.
     strict : bool
         Raise on a malformed message (default); ``False`` skips and counts it.
+    order : {"stamp", "record"}
+        ``"stamp"`` (default): the scans in the order of their header stamps (a stable sort:
+        scans with the same stamp keep the bag's order), each stamped with its header stamp.
+        The header stamp is when the sensor measured the scan; the record time is when the
+        recorder received the message, after a transport and queueing delay that varies from
+        message to message, so a bag's record order can swap scans the sensor took in turn (a
+        delay varying by 0.25 s at 40 Hz swaps many) and matching them in that order makes
+        the odometry go back and forth. ``"record"``: the scans in the bag's record order,
+        each stamped with its record time; for drivers that leave the header stamps at zero
+        or stamp them from a wrong clock.
 
     Returns
     -------
     scans : ScanSequence
-        In the bag's order.
+        In the order chosen.
     skipped : tuple of SkippedLine
-        Messages skipped in lenient mode (``line`` is the message's index on the topic).
+        Messages skipped in lenient mode (``line`` is the message's 1-based index on the topic,
+        in the bag's record order).
 
     Raises
     ------
+    ValueError
+        On an unknown ``order``.
     FileFormatError
-        When the bag cannot be opened, has no (or several, without ``topic``) LaserScan topics,
-        or holds a malformed message in strict mode.
+        When the bag cannot be opened (a broken ``metadata.yaml`` named with its line), has no
+        (or several, without ``topic``) LaserScan topics, holds a malformed message in strict
+        mode or only malformed ones (saying how many and the first reason), or, with
+        ``order="stamp"``, when the header stamps of several scans are all the same (all zero:
+        a driver that does not stamp; read it with ``order="record"``).
     """
+    if order not in ORDERS:
+        raise ValueError(f"Expected order 'stamp' or 'record', got {order!r}")
     try:
         from rosbags.highlevel import AnyReader
     except ImportError as exc:  # pragma: no cover - the extra is part of the pinned environment
@@ -91,7 +150,8 @@ def read_rosbag_scans(path, *, topic: str | None = None, strict: bool = True):
     if not path.exists():
         raise FileNotFoundError(f"No such file or directory: {str(path)!r}")
     bag = path.parent if path.suffix in (".db3", ".mcap") else path
-    scans, skipped = [], []
+    scans, record_times, skipped = [], [], []
+    count = 0
     try:
         with AnyReader([bag]) as reader:
             laser = [c for c in reader.connections if c.msgtype in LASER_SCAN_TYPES]
@@ -110,21 +170,65 @@ def read_rosbag_scans(path, *, topic: str | None = None, strict: bool = True):
                     if not topics
                     else f"several LaserScan topics {topics}; choose one with --topic",
                 )
-            for index, (connection, _, raw) in enumerate(reader.messages(connections=laser)):
+            else:
+                topic = topics[0]
+            for index, (connection, nanoseconds, raw) in enumerate(
+                reader.messages(connections=laser)
+            ):
+                count = index + 1
                 try:
-                    scans.append(_scan_from_message(reader.deserialize(raw, connection.msgtype)))
+                    try:
+                        message = reader.deserialize(raw, connection.msgtype)
+                    except Exception as exc:  # rosbags' AnyReaderError, whatever the cause
+                        why = str(exc).removeprefix(
+                            f"Could not deserialize {connection.msgtype!r}: "
+                        )
+                        raise ValueError(f"cannot be deserialized ({why})") from None
+                    scans.append(_scan_from_message(message))
+                    record_times.append(nanoseconds)
                 except (ValueError, AttributeError, TypeError) as exc:
+                    reason = _MALFORMED + _short(exc)
                     if strict:
-                        raise FileFormatError(
-                            path, index + 1, f"malformed LaserScan: {exc}"
-                        ) from None
-                    skipped.append(SkippedLine(index + 1, f"malformed LaserScan: {exc}"))
+                        raise FileFormatError(path, index + 1, reason) from None
+                    skipped.append(SkippedLine(index + 1, reason))
     except FileFormatError:
         raise
     except Exception as exc:  # rosbags raises its own error types for unreadable bags
-        raise FileFormatError(path, None, f"not a readable ROS bag ({exc})") from None
+        raise _unreadable(path, bag, exc) from None
     if not scans:
-        raise FileFormatError(path, None, "no LaserScan messages")
+        if not count:
+            raise FileFormatError(path, None, f"no LaserScan messages on topic {topic!r}")
+        first = skipped[0]
+        raise FileFormatError(
+            path,
+            None,
+            f"all {count} message(s) on LaserScan topic {topic!r} are malformed and were "
+            f"skipped; message {first.line}: {first.reason.removeprefix(_MALFORMED)}",
+        )
+    if order == "record":
+        record = np.array(record_times, dtype=np.int64)
+        if record.size > 1 and np.all(record == record[0]):
+            raise FileFormatError(
+                path,
+                None,
+                f"topic {topic!r}: the record times of all {record.size} scans are the same "
+                f"({record[0] * 1e-9:.9f} s); the scans cannot be ordered in time",
+            )
+        scans = [
+            dataclasses.replace(scan, time=int(t // 10**9) + 1e-9 * int(t % 10**9))
+            for scan, t in zip(scans, record, strict=True)
+        ]
+    else:
+        stamps = np.array([scan.time for scan in scans])
+        if stamps.size > 1 and np.all(stamps == stamps[0]):
+            raise FileFormatError(
+                path,
+                None,
+                f"topic {topic!r}: the header stamps of all {stamps.size} scans are "
+                f"{stamps[0]:.9g} s; read the bag with order='record' (--order record) to use "
+                "its record times",
+            )
+        scans = [scans[i] for i in np.argsort(stamps, kind="stable")]
     return ScanSequence(scans), tuple(skipped)
 
 

@@ -15,16 +15,22 @@ from .errors import FileFormatError, open_text
 __all__ = ["read_trajectory_csv", "write_trajectory_csv"]
 
 _ALIASES = {"time": "t", "psi": "yaw", "heading": "yaw"}
+_EXPECTED = "t (or time), x, y and yaw (radians; or psi, heading) or yaw_deg (degrees)"
 
 
 def read_trajectory_csv(path, *, name: str | None = None) -> Trajectory2D:
     """Read a ``t, x, y, yaw`` CSV file.
 
+    The header names the columns, in any order and case: ``t`` (or ``time``), ``x``, ``y`` and
+    ``yaw`` in radians (or ``psi``, ``heading``) or ``yaw_deg`` in degrees; other columns are
+    ignored.
+
     Raises
     ------
     FileFormatError
-        Naming the file and line: a missing column, a non-numeric or non-finite value, a row of
-        the wrong length, time stamps that do not increase, or no rows.
+        Naming the file and line: a missing column (with the columns found and those
+        expected), a non-numeric or non-finite value (naming its column), a row of the wrong
+        length, a time stamp that does not increase (with the one before it), or no rows.
     """
     path = os.fspath(path)
     with open_text(path) as handle:
@@ -39,12 +45,20 @@ def read_trajectory_csv(path, *, name: str | None = None) -> Trajectory2D:
     columns = [_ALIASES.get(h.strip().lower(), h.strip().lower()) for h in header]
     needed = ["t", "x", "y"]
     yaw_column = "yaw" if "yaw" in columns else "yaw_deg"
-    missing = [c for c in [*needed, yaw_column] if c not in columns]
+    missing = [c for c in needed if c not in columns]
+    if yaw_column not in columns:
+        missing.append("yaw")
     if missing:
+        found = ", ".join(repr(h.strip()) for h in header)
+        if len(found) > 120:
+            found = found[:119] + "…"
         raise FileFormatError(
-            path, header_line, f"expected a header with columns t, x, y, yaw; missing {missing}"
+            path,
+            header_line,
+            f"expected a header with columns {_EXPECTED}; found {found} (no {', '.join(missing)})",
         )
-    index = [columns.index(c) for c in [*needed, yaw_column]]
+    wanted = [*needed, yaw_column]
+    index = [columns.index(c) for c in wanted]
     values = []
     for number, row in rows[1:]:
         if len(row) != len(columns):
@@ -53,18 +67,21 @@ def read_trajectory_csv(path, *, name: str | None = None) -> Trajectory2D:
             numbers = [float(row[i]) for i in index]
         except ValueError:
             raise FileFormatError(path, number, "non-numeric field") from None
-        if not all(math.isfinite(v) for v in numbers):
-            raise FileFormatError(path, number, "non-finite field")
+        bad = [column for column, v in zip(wanted, numbers, strict=True) if not math.isfinite(v)]
+        if bad:
+            raise FileFormatError(path, number, f"non-finite field ({bad[0]})")
+        if values and not numbers[0] > values[-1][0]:
+            raise FileFormatError(
+                path,
+                number,
+                f"time stamps must increase: {numbers[0]:.6f} s after {values[-1][0]:.6f} s",
+            )
         values.append(numbers)
     if not values:
         raise FileFormatError(path, None, "no poses after the header")
     arr = np.array(values)
     if yaw_column == "yaw_deg":
         arr[:, 3] = np.radians(arr[:, 3])
-    steps = np.diff(arr[:, 0])
-    if np.any(steps <= 0):
-        i = int(np.flatnonzero(steps <= 0)[0]) + 1
-        raise FileFormatError(path, rows[1 + i][0], "time stamps must increase")
     label = name or os.path.splitext(os.path.basename(path))[0]
     return Trajectory2D(arr[:, 0], arr[:, 1:], name=label)
 

@@ -95,8 +95,8 @@ def quaternions_from_euler(attitudes) -> np.ndarray:
     )
 
 
-def write_tum(path, times, poses, *, precision: int = 6) -> None:
-    """Write a TUM trajectory.
+def write_tum(path, times, poses, *, precision: int = 6, sort: bool = False) -> None:
+    """Write a TUM trajectory, one row per pose in the order given or sorted by time.
 
     Parameters
     ----------
@@ -107,6 +107,10 @@ def write_tum(path, times, poses, *, precision: int = 6) -> None:
         Planar poses ``(x, y, yaw)`` or full ``(x, y, z, qx, qy, qz, qw)``.
     precision : int
         Decimals of every field.
+    sort : bool
+        Write the rows sorted by time, as the ``evo`` tools and
+        :func:`ladar_core.metrics.run_errors` want them (a stable sort: rows with the same stamp
+        keep their order). By default (``False``) the rows are written as given.
     """
     times = np.asarray(times, dtype=float).reshape(-1)
     poses = np.asarray(poses, dtype=float)
@@ -124,6 +128,8 @@ def write_tum(path, times, poses, *, precision: int = 6) -> None:
     if not (np.all(np.isfinite(full)) and np.all(np.isfinite(times))):
         raise ValueError("Expected finite times and poses")
     rows = np.column_stack([times, full])
+    if sort:
+        rows = rows[np.argsort(times, kind="stable")]
     with open_text(path, "w") as out:
         np.savetxt(out, rows, fmt=f"%.{precision}f")
 
