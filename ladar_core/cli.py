@@ -338,26 +338,36 @@ def _cmd_evaluate(args) -> int:
     for key, values in report.items():
         if not isinstance(values, dict):
             continue
+        v = {name: _shown(value, 4 if name.endswith("_m") else 3) for name, value in values.items()}
         if key == "reference_triangles":
             if values["relations"]:
                 print(
                     f"{'reference':>12}: {values['relations']} "
                     f"triangle{'' if values['relations'] == 1 else 's'} of relations close "
-                    f"to {values['translation_mean_m']:.4f} ± {values['translation_std_m']:.4f} m, "
-                    f"{values['rotation_mean_deg']:.3f} ± {values['rotation_std_deg']:.3f} deg"
+                    f"to {v['translation_mean_m']} ± {v['translation_std_m']} m, "
+                    f"{v['rotation_mean_deg']} ± {v['rotation_std_deg']} deg"
                 )
             else:
                 print(f"{'reference':>12}: no triangles of relations to check it against itself")
         elif "relations" in values:
             print(
                 f"{key:>12}: {values['relations']} relations, translation "
-                f"{values['translation_mean_m']:.4f} ± {values['translation_std_m']:.4f} m, "
-                f"rotation {values['rotation_mean_deg']:.3f} ± {values['rotation_std_deg']:.3f} deg"
+                f"{v['translation_mean_m']} ± {v['translation_std_m']} m, "
+                f"rotation {v['rotation_mean_deg']} ± {v['rotation_std_deg']} deg"
             )
         else:
             for name, value in values.items():
-                print(f"{name:>36}: {value:.6g}")
+                print(f"{name:>36}: {_shown(value)}")
     return 0
+
+
+def _shown(value, decimals: int | None = None) -> str:
+    """A report's number for people: fixed decimals (or 6 significant digits); n/a for none."""
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "n/a"
+    if isinstance(value, int | np.integer):
+        return str(value)
+    return f"{value:.{decimals}f}" if decimals is not None else f"{value:.6g}"
 
 
 def _finite_or_null(value):

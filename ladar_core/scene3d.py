@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from .scene import BUILTIN_SCENES, Scene2D, builtin_scene
+from .scene import BUILTIN_SCENES, MAX_COORDINATE, Scene2D, builtin_scene
 
 __all__ = [
     "SCENE3D_SCHEMA",
@@ -216,6 +216,12 @@ class Scene3D:
             raise ValueError(f"{where}: expected finite coordinates")
         if not ceiling > floor:
             raise ValueError(f"{where}: expected ceiling > floor, got {ceiling!r} <= {floor!r}")
+        largest = max(float(np.abs(a).max(initial=0.0)) for a in arrays[1:])
+        if largest > MAX_COORDINATE:
+            raise ValueError(
+                f"{where}: a coordinate of {largest:.3g} m; scene coordinates must lie within "
+                f"±{MAX_COORDINATE:.0e} m (the ray casting's arithmetic overflows beyond)"
+            )
         norm = np.linalg.norm(normals, axis=1)
         if np.any(norm < 1e-12):
             i = int(np.flatnonzero(norm < 1e-12)[0])

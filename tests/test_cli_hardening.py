@@ -277,3 +277,21 @@ def test_a_user_error_is_not_an_internal_error(capsys, tmp_path):
     line = _one_error_line(capsys.readouterr().err, "odometry")
     assert "internal" not in line
     assert "missing.clf" in line
+
+
+def test_a_3d_scene_with_huge_coordinates_is_refused():
+    from ladar_core.scene3d import Scene3D, builtin_scene_3d
+
+    room = builtin_scene_3d("room100")
+    with pytest.raises(ValueError, match=r"coordinate of 1e\+200 m"):
+        Scene3D(room.normals, room.offsets, room.boxes, [[0.0, 0.0, 1e200]], name="huge")
+
+
+def test_evaluate_prints_na_for_what_a_one_pose_run_cannot_have(tmp_path):
+    truth = tmp_path / "truth.tum"
+    write_tum(truth, np.arange(5.0), np.zeros((5, 3)))
+    one = tmp_path / "one.tum"
+    write_tum(one, [0.0], np.zeros((1, 3)))
+    result = _ladar("evaluate", one, "--truth", truth)
+    assert result.returncode == 0, result.stderr
+    assert "position_drift_m_per_min: n/a" in result.stdout
