@@ -226,7 +226,7 @@ def _read_scans(args) -> ScanSequence:
     else:
         log = read_carmen(args.log, strict=False, fov_deg=args.fov_deg, max_range=args.max_range)
         scans, skipped, unit = log.scans, log.skipped, "line"
-        if getattr(log, "no_return_source", "none") not in ("argument", "ROBOTLASER1", "none"):
+        if log.no_return_source not in ("argument", "ROBOTLASER1", "none"):
             _say(
                 f"{args.log}: FLASER readings at or above {log.no_return:g} m are no return "
                 f"({log.no_return_source}; --max-range sets it)"
