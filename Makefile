@@ -15,7 +15,7 @@ EXECUTED := $(patsubst book/%.py,$(OUT)/notebooks/%.ipynb,$(CHAPTERS))
 # The front page collects every chapter's results, so it runs after them.
 FRONT := $(OUT)/notebooks/index.ipynb
 PKG_SOURCES := $(shell find ladar_core -name '*.py' 2>/dev/null)
-# The chapters and the tests keep the replayed quadrotor profiles here (ladar_core.quadrotor).
+# The chapters and the tests keep the replayed quadrotor profiles here (ladar_core.vehicle.quadrotor).
 LADAR_CACHE_DIR ?= $(abspath build/cache)
 CACHE_ENV := LADAR_CACHE_DIR=$(LADAR_CACHE_DIR)
 
@@ -27,7 +27,7 @@ help:
 	@echo "make test    run the test suite"
 	@echo "make lab     open the chapters in JupyterLab"
 	@echo "make bench   run the benchmarks (build/bench.json, build/drift.json)"
-	@echo "make lint    ruff"
+	@echo "make lint    ruff, and the import layering contract (import-linter)"
 	@echo "make clean   remove build/ (distclean also removes .venv)"
 	@echo "QUICK=1      run chapters at reduced scale"
 
@@ -38,7 +38,7 @@ $(STAMP): pyproject.toml requirements.lock
 		echo "creating $(VENV) with $(PYTHON)"; rm -rf $(VENV); $(PYTHON) -m venv $(VENV); fi
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -c requirements.lock -e '.[$(EXTRAS)]'
-	$(BIN)/python -c 'from ladar_core.open3d_support import import_open3d; import_open3d()'
+	$(BIN)/python -c 'from ladar_core.sim.open3d_support import import_open3d; import_open3d()'
 	@touch $(STAMP)
 
 test: $(STAMP)
@@ -73,6 +73,7 @@ bench: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
+	$(BIN)/lint-imports
 
 clean:
 	rm -rf build .pytest_cache .ruff_cache .hypothesis

@@ -21,12 +21,12 @@ import numpy as np
 
 from ladar_core.frames import relative, wrap_angle
 from ladar_core.matchers import make_matcher
-from ladar_core.odometry import OdometryConfig, run_odometry
-from ladar_core.quadrotor import PROFILE_NAMES, builtin_profile
-from ladar_core.scene import builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_run
-from ladar_core.trajectory import builtin_trajectory
+from ladar_core.navigation.odometry import OdometryConfig, run_odometry
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_run
+from ladar_core.sim.trajectory import builtin_trajectory
+from ladar_core.vehicle.quadrotor import PROFILE_NAMES, builtin_profile
 
 CONFIGS = {
     "histogram": ("histogram", {}, OdometryConfig()),

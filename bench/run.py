@@ -17,19 +17,19 @@ from pathlib import Path
 
 import numpy as np
 
-from ladar_core import __version__, datasets
+from ladar_core import __version__
 from ladar_core.frames import relative, wrap_angle
-from ladar_core.io import read_carmen
-from ladar_core.lines import extract_lines
+from ladar_core.io import datasets, read_carmen
 from ladar_core.matchers import make_matcher
-from ladar_core.open3d_support import cast_rays_open3d, scene_to_open3d
-from ladar_core.raycast import cast_ray_reference, cast_rays
-from ladar_core.raycast3d import beam_directions, cast_rays_3d
-from ladar_core.scene import builtin_scene
-from ladar_core.scene3d import builtin_scene_3d
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_run
-from ladar_core.trajectory import builtin_trajectory
+from ladar_core.prep.lines import extract_lines
+from ladar_core.sim.open3d_support import cast_rays_open3d, scene_to_open3d
+from ladar_core.sim.raycast import cast_ray_reference, cast_rays
+from ladar_core.sim.raycast3d import beam_directions, cast_rays_3d
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.scene3d import builtin_scene_3d
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_run
+from ladar_core.sim.trajectory import builtin_trajectory
 
 
 def median_seconds(fn, *, repeat: int, number: int = 1) -> float:

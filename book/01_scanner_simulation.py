@@ -26,7 +26,7 @@
 #   errors: 1-σ 25 mm, systematic 38 mm, resolution 3.9 mm).
 # * **The ANT Center**, whose walls the thesis "mapped to the nearest meter" without printing the
 #   dimensions, is the reconstructed layout `ant` (every dimension and its reason is in the
-#   docstring of `ladar_core.scene`, and in the table below).
+#   docstring of `ladar_core.sim.scene`, and in the table below).
 # * **The 100 real stationary LD-OEM scans** are stationary stretches of the public Intel and
 #   ACES logs (SICK LMS scanners), found from their wheel odometry.
 
@@ -43,16 +43,15 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from ladar_core import datasets
-from ladar_core.io import read_carmen
-from ladar_core.noise import beam_statistics, stationary_stretches
+from ladar_core.evaluation.noise import beam_statistics, stationary_stretches
+from ladar_core.evaluation.results import reproduction_row, write_results
+from ladar_core.io import datasets, read_carmen
 from ladar_core.plotting import plot_range_statistics, plot_scan, plot_scene, use_book_style
-from ladar_core.raycast import cast_rays
-from ladar_core.results import reproduction_row, write_results
 from ladar_core.scan import ScanSequence
-from ladar_core.scene import builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_scan
+from ladar_core.sim.raycast import cast_rays
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_scan
 
 use_book_style()
 rng = np.random.default_rng(SEED)

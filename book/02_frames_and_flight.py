@@ -25,14 +25,15 @@
 #
 # What stands in for what:
 #
-# * **The ANT Center's non-linear quadrotor simulator** is `ladar_core.quadrotor`, a rigid-body
+# * **The ANT Center's non-linear quadrotor simulator** is `ladar_core.vehicle.quadrotor`, a
+#   rigid-body
 #   model of a 4.5 kg quadrotor with an attitude controller, driven like the thesis's by roll,
 #   pitch, yaw and thrust commands.
 # * **The thesis's Profiles 1–4**, whose command inputs are not published, are command files in
 #   `data/profiles` that we designed to match the thesis's description: 44 s, around the
 #   horseshoe room and back; Profile 2 the reverse; Profiles 3 and 4 the same 3 m further east.
 # * **The MATLAB geom3d toolbox** the thesis used for beam–plane intersections is our own
-#   vectorised caster `ladar_core.raycast3d`, checked here against Open3D's.
+#   vectorised caster `ladar_core.sim.raycast3d`, checked here against Open3D's.
 
 # %% tags=["parameters"]
 SEED = 2011
@@ -52,18 +53,18 @@ import numpy as np
 import pandas as pd
 from scipy.spatial.transform import Rotation
 
-from ladar_core.attitude import level_scan, tilted_range
+from ladar_core.evaluation.results import reproduction_row, write_results
 from ladar_core.frames import beam_end_points_nav, nav_from_body_dcm, wrap_angle
-from ladar_core.open3d_support import cast_rays_open3d, float32_rays, scene_to_open3d
 from ladar_core.plotting import plot_scene, use_book_style
-from ladar_core.quadrotor import PROFILE_NAMES, builtin_profile, flight_summary
-from ladar_core.raycast import cast_rays
-from ladar_core.raycast3d import beam_directions, cast_rays_3d
-from ladar_core.results import reproduction_row, write_results
-from ladar_core.scene import builtin_scene
-from ladar_core.scene3d import extrude
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_run, simulate_run_3d
+from ladar_core.prep.levelling import level_scan, tilted_range
+from ladar_core.sim.open3d_support import cast_rays_open3d, float32_rays, scene_to_open3d
+from ladar_core.sim.raycast import cast_rays
+from ladar_core.sim.raycast3d import beam_directions, cast_rays_3d
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.scene3d import extrude
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_run, simulate_run_3d
+from ladar_core.vehicle.quadrotor import PROFILE_NAMES, builtin_profile, flight_summary
 
 use_book_style()
 rng = np.random.default_rng(SEED)

@@ -51,7 +51,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from ladar_core.filters import moving_average
+from ladar_core.evaluation.results import reproduction_row, write_results
 from ladar_core.frames import compose, relative, rotation_2d, wrap_angle
 from ladar_core.matchers import HistogramMatcher, ThesisHistogramMatcher, make_matcher
 from ladar_core.matchers.correlation import circular_histogram
@@ -63,10 +63,10 @@ from ladar_core.plotting import (
     plot_thesis_match,
     use_book_style,
 )
-from ladar_core.results import reproduction_row, write_results
-from ladar_core.scene import Scene2D, builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_scan
+from ladar_core.prep.filters import moving_average
+from ladar_core.sim.scene import Scene2D, builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_scan
 
 use_book_style()
 results = {"seed": SEED, "quick": QUICK}
@@ -458,7 +458,8 @@ draw_table.round(2)
 # ## The smoothing filter (section 3.3.3, Fig 3.12–3.13)
 #
 # The filter replaces each point by the mean of `setting` consecutive points centred on it
-# (`ladar_core.filters.moving_average`). The thesis shows two sides of it: near a wall the noisy
+# (`ladar_core.prep.filters.moving_average`). The thesis shows two sides of it: near a wall the
+# noisy
 # points, only millimetres apart, become a clean line (Fig 3.12 and 3.13a); an object standing
 # off a wall drags the wall's points toward it and back, which does the most harm near a corner
 # (Fig 3.13b). Our scanner model, like the LD-OEM, returns nothing closer than 0.5 m, so the
@@ -836,7 +837,7 @@ timing.round(3)
 # millisecond per pair in NumPy — under a hundredth of the 10 Hz budget the MATLAB version missed.
 # Its cost is a handful of FFTs of a few thousand samples. The improved matcher adds line fits
 # through every point's neighbours and a Gauss–Newton refinement over the points. Each of its
-# steps is compiled with numba (`ladar_core.matchers.kernels`): one pass over the points where
+# steps is compiled with numba (`ladar_core.kernels`): one pass over the points where
 # NumPy needed tens of whole-array calls, with the step's FFTs inside it (numpy.fft in compiled
 # code, through rocket-fft), and the refinement finds each point's correspondence by walking a
 # beam or two from its neighbour's instead of computing its bearing. That makes the improved

@@ -22,7 +22,8 @@
 # (Fig 4.3). On Profile 3 (the same 3 m further east, into the hallway) 1 Hz performs poorly
 # (Fig 4.4): "As the scans are matched at 9 and 10 seconds none of the 25 trials estimates a
 # correct translation", while "the heading angle still performed well" (Fig 4.5). This chapter
-# runs the same Monte Carlo experiments with `ladar_core.experiments`, the thesis-exact matcher
+# runs the same Monte Carlo experiments with `ladar_core.evaluation.experiments`, the thesis-exact
+# matcher
 # reproducing the thesis's figures and the package's improved matcher beside it.
 #
 # The errors are the thesis's: estimate minus truth in x, y and heading, both paths starting
@@ -31,7 +32,8 @@
 #
 # What stands in for what:
 #
-# * **The thesis's MATLAB simulation** is `ladar_core.experiments`: the `ant` layout of chapter 1,
+# * **The thesis's MATLAB simulation** is `ladar_core.evaluation.experiments`: the `ant` layout of
+#   chapter 1,
 #   the quadrotor Profiles 1 and 3 of chapter 2, the LD-OEM 1000 (720 beams, 10 Hz), and 25
 #   trials per setting, each with its own seeded noise.
 # * **The thesis's estimator** is `ThesisHistogramMatcher` (chapter 3), each scan matched against
@@ -66,7 +68,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from ladar_core.experiments import (
+from ladar_core.evaluation.experiments import (
     Trial,
     final_errors,
     grid,
@@ -75,15 +77,15 @@ from ladar_core.experiments import (
     summarize,
     sweeps,
 )
+from ladar_core.evaluation.results import reproduction_row, write_results
 from ladar_core.frames import wrap_angle
 from ladar_core.matchers import ThesisHistogramMatcher
 from ladar_core.plotting import plot_error_bands, use_book_style
-from ladar_core.quadrotor import builtin_profile
-from ladar_core.results import reproduction_row, write_results
-from ladar_core.scene import builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_scan
-from ladar_core.trajectory import Trajectory2D
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_scan
+from ladar_core.sim.trajectory import Trajectory2D
+from ladar_core.vehicle.quadrotor import builtin_profile
 
 use_book_style()
 if QUICK:

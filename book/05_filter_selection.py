@@ -55,7 +55,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from ladar_core.experiments import (
+from ladar_core.evaluation.experiments import (
     Trial,
     final_errors,
     grid,
@@ -64,14 +64,14 @@ from ladar_core.experiments import (
     summarize,
     sweeps,
 )
+from ladar_core.evaluation.results import reproduction_row, write_results
 from ladar_core.matchers import ThesisHistogramMatcher
-from ladar_core.odometry import OdometryConfig
+from ladar_core.navigation.odometry import OdometryConfig
 from ladar_core.plotting import plot_scene, use_book_style
-from ladar_core.quadrotor import builtin_profile
-from ladar_core.results import reproduction_row, write_results
-from ladar_core.scene import builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_run
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_run
+from ladar_core.vehicle.quadrotor import builtin_profile
 
 use_book_style()
 if QUICK:

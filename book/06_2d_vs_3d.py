@@ -25,7 +25,8 @@
 #
 # What stands in for what, and three choices this chapter has to make:
 #
-# * **The thesis's simulator** is `ladar_core.experiments`: the ANT-Center-like room `ant`
+# * **The thesis's simulator** is `ladar_core.evaluation.experiments`: the ANT-Center-like room
+#   `ant`
 #   (extruded to 3 m for 3D), the simulated LD-OEM 1000 (360°, 0.5°, 10 Hz), our Profiles 1 and
 #   4 flown by our quadrotor model (chapter 2), 25 Monte Carlo trials per setting. The x and y
 #   errors are given along the room's axes (the navigation frame), as the thesis's figures give
@@ -71,7 +72,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from ladar_core.experiments import (
+from ladar_core.evaluation.experiments import (
     Trial,
     final_errors,
     heading_failures,
@@ -79,9 +80,9 @@ from ladar_core.experiments import (
     summarize,
     sweeps,
 )
+from ladar_core.evaluation.results import reproduction_row, write_results
 from ladar_core.plotting import plot_error_bands, use_book_style
-from ladar_core.quadrotor import builtin_profile
-from ladar_core.results import reproduction_row, write_results
+from ladar_core.vehicle.quadrotor import builtin_profile
 
 use_book_style()
 if QUICK:  # the first 24 s of each flight (Profile 4 is in the hallway from 17 s to 29 s)
@@ -139,7 +140,8 @@ groups = [  # (settings, trials per setting); the long trials first
 # %% [markdown]
 # The three groups of settings run side by side on one pool of two worker processes
 # (`concurrent.futures`; any executor works, a Dask cluster's included, see
-# `ladar_core.experiments`), and every trial is cached under `build/cache`, so that a second run
+# `ladar_core.evaluation.experiments`), and every trial is cached under `build/cache`, so that a
+# second run
 # of the chapter reads them back. Trial *i* of every setting gets the same seed
 # (`common_seeds=True`): the 2D and the 3D run of a trial draw the same range noise, so that
 # what differs between them is the tilt, and a bounded trial is the whole-circle trial of the

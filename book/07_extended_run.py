@@ -27,7 +27,7 @@
 # What stands in for what, and what had to be chosen:
 #
 # * **The flight** is our Profiles 1 and 3 (chapter 2) joined by
-#   `ladar_core.trajectory.concatenate`: Profile 3 starts 4 m east of where Profile 1 ends and
+#   `ladar_core.sim.trajectory.concatenate`: Profile 3 starts 4 m east of where Profile 1 ends and
 #   half a turn from its heading, so each join is a 20 s transit (a smooth rest-to-rest move and
 #   turn). With three transits the run lasts the thesis's 236 s; the thesis does not say how it
 #   joined the profiles.
@@ -67,7 +67,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from ladar_core.experiments import (
+from ladar_core.evaluation.experiments import (
     Trial,
     final_errors,
     heading_failures,
@@ -75,11 +75,11 @@ from ladar_core.experiments import (
     summarize,
     sweeps,
 )
+from ladar_core.evaluation.results import reproduction_row, write_results
 from ladar_core.plotting import plot_error_bands, plot_scene, use_book_style
-from ladar_core.quadrotor import builtin_profile
-from ladar_core.results import reproduction_row, write_results
-from ladar_core.scene import builtin_scene
-from ladar_core.trajectory import concatenate
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.trajectory import concatenate
+from ladar_core.vehicle.quadrotor import builtin_profile
 
 use_book_style()
 if QUICK:  # the thesis's matcher flies the whole run; the improved one its first 30 s

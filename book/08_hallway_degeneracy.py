@@ -68,16 +68,16 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from ladar_core.evaluation.metrics import run_errors
+from ladar_core.evaluation.results import reproduction_row, write_results
 from ladar_core.frames import compose, relative, rotation_2d, wrap_angle
 from ladar_core.matchers import HistogramMatcher, ThesisHistogramMatcher
-from ladar_core.metrics import run_errors
-from ladar_core.odometry import OdometryConfig, run_odometry
+from ladar_core.navigation.odometry import OdometryConfig, run_odometry
 from ladar_core.plotting import centred_correlation, plot_scene, plot_thesis_match, use_book_style
-from ladar_core.results import reproduction_row, write_results
-from ladar_core.scene import builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_run, simulate_scan
-from ladar_core.trajectory import Trajectory2D, builtin_trajectory
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_run, simulate_scan
+from ladar_core.sim.trajectory import Trajectory2D, builtin_trajectory
 
 use_book_style()
 started = time.perf_counter()

@@ -28,7 +28,7 @@
 # r, of less than 1 cm", proposed extracting the motion from the paired lines, and dropped the
 # method because it needed "over a half second processing on each scan".
 #
-# This chapter runs the package's line extractor (`ladar_core.lines.extract_lines`: the same
+# This chapter runs the package's line extractor (`ladar_core.prep.lines.extract_lines`: the same
 # steps, vectorized, with the covariance of every (ρ, θ) propagated from the range noise), draws
 # the Hough space and the lines of a simulated scan (Fig 3.14–3.15) and of two consecutive real
 # scans (Fig 4.15), measures how well corresponding lines of consecutive real scans agree, times
@@ -64,16 +64,15 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from ladar_core import datasets
+from ladar_core.evaluation.results import reproduction_row, write_results
 from ladar_core.frames import compose, relative, wrap_angle
-from ladar_core.io import read_carmen
-from ladar_core.lines import extract_lines, hough_votes, window_fidelity
+from ladar_core.io import datasets, read_carmen
 from ladar_core.matchers import make_matcher
 from ladar_core.plotting import use_book_style
-from ladar_core.results import reproduction_row, write_results
-from ladar_core.scene import builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_scan
+from ladar_core.prep.lines import extract_lines, hough_votes, window_fidelity
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_scan
 
 use_book_style()
 results = {"seed": SEED, "quick": QUICK}

@@ -31,12 +31,13 @@
 #   measuring the accuracy of SLAM algorithms": true relative motions between pairs of scan time
 #   stamps. The metric takes, for each relation, the estimated motion between the same two scans
 #   and reports the mean ± σ of the translational and rotational error of the one against the
-#   other (`ladar_core.metrics.relation_errors`).
+#   other (`ladar_core.evaluation.metrics.relation_errors`).
 # * **The thesis's estimator** is run as pure laser odometry: each matcher of the package over
-#   the scans in file order, the log's wheel odometry never an input (`ladar_core.odometry`).
+#   the scans in file order, the log's wheel odometry never an input
+#   (`ladar_core.navigation.odometry`).
 #   The wheel odometry is scored with the same metric for reference.
 #
-# The logs are not part of the repository; `ladar_core.datasets` finds them (or downloads them)
+# The logs are not part of the repository; `ladar_core.io.datasets` finds them (or downloads them)
 # and checks their SHA-256.
 
 # %% tags=["parameters"]
@@ -59,22 +60,21 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from ladar_core import datasets
-from ladar_core.frames import compose, relative
-from ladar_core.io import read_carmen
-from ladar_core.loops import LoopClosureConfig, close_loops
-from ladar_core.matchers import MATCHERS, make_matcher
-from ladar_core.metrics import (
+from ladar_core.evaluation.metrics import (
     Relations,
     read_relations,
     relation_closures,
     relation_errors,
     relation_trajectory,
 )
-from ladar_core.odometry import OdometryConfig, run_odometry
+from ladar_core.evaluation.results import reproduction_row, write_results
+from ladar_core.evaluation.timestamps import analyse_timestamps
+from ladar_core.frames import compose, relative
+from ladar_core.io import datasets, read_carmen
+from ladar_core.matchers import MATCHERS, make_matcher
+from ladar_core.navigation.loops import LoopClosureConfig, close_loops
+from ladar_core.navigation.odometry import OdometryConfig, run_odometry
 from ladar_core.plotting import use_book_style
-from ladar_core.results import reproduction_row, write_results
-from ladar_core.timestamps import analyse_timestamps
 
 use_book_style()
 rng = np.random.default_rng(SEED)
@@ -182,7 +182,8 @@ overview.round(1)
 # ## Time stamps and dropped scans (Fig 4.14)
 #
 # The thesis found its 10 Hz scanner delivering 9–9.5 scans per second: some frames started
-# 200 ms after the one before instead of 100 ms. `ladar_core.timestamps.analyse_timestamps`
+# 200 ms after the one before instead of 100 ms.
+# `ladar_core.evaluation.timestamps.analyse_timestamps`
 # measures the same on any log: the typical (median) interval between forward-going stamps gives
 # the nominal rate, a gap of k typical intervals counts k − 1 dropped scans, and the effective
 # rate is the number of scans over the time they span.
@@ -580,7 +581,8 @@ span_table
 # checked by hand, and the paper gives no figure for their precision. Checks from the files:
 #
 # * **Triangles.** Where the relations hold a → b, b → c and a → c, true relations compose
-#   exactly: (a → b) ∘ (b → c) = a → c. `ladar_core.metrics.relation_closures` scores each such
+#   exactly: (a → b) ∘ (b → c) = a → c. `ladar_core.evaluation.metrics.relation_closures` scores
+#   each such
 #   chain against the direct relation, as an estimate would be scored. If the three relations'
 #   errors are independent and alike, one relation carries about the mean closure error over √3.
 # * **Direction.** For the relations up to 10 s along which the robot moved (more than 5 cm), the
@@ -900,7 +902,7 @@ for name in LOGS:
 # Better matching alone cannot remove an error that grows with every step; recognising a place
 # seen before can.
 #
-# `ladar_core.loops.close_loops` does that for a finished odometry run (`ladar odometry
+# `ladar_core.navigation.loops.close_loops` does that for a finished odometry run (`ladar odometry
 # --loops`). It takes a node every 0.3 m or 10° of the run, and gives each node a descriptor that
 # does not depend on the pose: the histogram of its ranges. For each node it takes the five
 # older nodes with the nearest descriptors among those at least 5 m of path back and within
@@ -1448,7 +1450,8 @@ write_results(RESULTS_DIR, "10_real_data", results)
 #   where one of them drifts or fails.
 # * Glued into a trajectory, the relations show where the full-metric error comes from: the
 #   heading of every odometry drifts by tens of degrees over the run. Closing the loops
-#   (`ladar_core.loops`: places found again by their range histograms, matched over the whole
+#   (`ladar_core.navigation.loops`: places found again by their range histograms, matched over the
+#   whole
 #   circle, checked against each other, a robust pose graph, a second round) takes the default
 #   matcher's full relation error from metres to centimetres on both logs, below Kümmerle's
 #   scan-matching row, and keeps its short-span error within about a millimetre of the

@@ -33,7 +33,7 @@
 #
 # The matchers run as they are meant to run. The thesis-exact matcher runs with the thesis's
 # odometry — every scan against the one before, the search centred on zero motion, no in-scan
-# motion compensation (`ladar_core.experiments.THESIS_ODOMETRY`) — and its filter at the
+# motion compensation (`ladar_core.evaluation.experiments.THESIS_ODOMETRY`) — and its filter at the
 # thesis's recommendations: 10 points on the simulated flights (the setting of its Fig 4.3 and
 # 4.12), 15 on real scans (its best on the lab runs, Fig 4.19–4.22). Every other matcher runs
 # with the package's odometry defaults: a constant-velocity prior (the mean of the last two
@@ -71,8 +71,7 @@ import numpy as np
 import pandas as pd
 from IPython.display import Markdown, display
 
-from ladar_core import datasets
-from ladar_core.experiments import (
+from ladar_core.evaluation.experiments import (
     THESIS_ODOMETRY,
     Trial,
     final_errors,
@@ -80,17 +79,17 @@ from ladar_core.experiments import (
     summarize,
     sweep,
 )
-from ladar_core.io import read_carmen
+from ladar_core.evaluation.metrics import read_relations, relation_errors
+from ladar_core.evaluation.results import write_results
+from ladar_core.io import datasets, read_carmen
 from ladar_core.matchers import MATCHERS, make_matcher
-from ladar_core.metrics import read_relations, relation_errors
-from ladar_core.odometry import OdometryConfig, run_odometry
+from ladar_core.navigation.odometry import OdometryConfig, run_odometry
 from ladar_core.plotting import use_book_style
-from ladar_core.quadrotor import builtin_profile
-from ladar_core.results import write_results
-from ladar_core.scene import builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_run
-from ladar_core.trajectory import builtin_trajectory
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_run
+from ladar_core.sim.trajectory import builtin_trajectory
+from ladar_core.vehicle.quadrotor import builtin_profile
 
 use_book_style()
 chapter_start = time.perf_counter()
@@ -197,7 +196,7 @@ hallway_trials = [simulated("hallway", m, f"hallway|{m}") for m in matchers]
 #
 # The improved histogram matcher differs from the thesis's in five ways inside the matcher
 # (`ladar_core/matchers/histogram.py`) and in six in the odometry around it
-# (`ladar_core/odometry.py`). Each variant below switches one of them off with a setting that
+# (`ladar_core/navigation/odometry.py`). Each variant below switches one of them off with a setting that
 # exists; where an improvement has no switch, the table says so rather than the library being
 # changed for this chapter.
 

@@ -60,7 +60,7 @@ TARGETS = "../data/thesis_targets.md"
 import pandas as pd
 from IPython.display import Markdown, display
 
-from ladar_core.results import STATUSES, collect_reproduction, target_refs, write_results
+from ladar_core.evaluation.results import STATUSES, collect_reproduction, target_refs, write_results
 
 rows = collect_reproduction(RESULTS_DIR)
 targets = target_refs(TARGETS)

@@ -4,23 +4,27 @@ The package behind the ladar-book (a reproduction of Christel, AFIT 2011): a sca
 the histogram-correlation estimators, and their I/O. Modules, in the order data flows through
 them:
 
-* environments and sensors: :mod:`~ladar_core.scene` (2D), :mod:`~ladar_core.scene3d`,
-  :mod:`~ladar_core.sensors`;
-* motion: :mod:`~ladar_core.trajectory`, :mod:`~ladar_core.quadrotor` (flight profiles 1–4);
-* simulation: :mod:`~ladar_core.raycast`, :mod:`~ladar_core.raycast3d`,
-  :mod:`~ladar_core.simulate`, giving :mod:`~ladar_core.scan` objects;
-* preparing scans: :mod:`~ladar_core.filters` (the thesis's smoothing),
-  :mod:`~ladar_core.attitude` (levelling tilted scans), :mod:`~ladar_core.deskew` (in-scan
+* environments and sensors: :mod:`~ladar_core.sim.scene` (2D), :mod:`~ladar_core.sim.scene3d`,
+  :mod:`~ladar_core.sim.sensors`;
+* motion: :mod:`~ladar_core.sim.trajectory`, :mod:`~ladar_core.vehicle.quadrotor` (flight profiles
+  1–4);
+* simulation: :mod:`~ladar_core.sim.raycast`, :mod:`~ladar_core.sim.raycast3d`,
+  :mod:`~ladar_core.sim.simulate`, giving :mod:`~ladar_core.scan` objects;
+* preparing scans: :mod:`~ladar_core.prep.filters` (the thesis's smoothing),
+  :mod:`~ladar_core.prep.levelling` (levelling tilted scans), :mod:`~ladar_core.prep.deskew`
+  (in-scan
   motion);
-* estimation: :mod:`~ladar_core.lines` (line extraction), :mod:`~ladar_core.matchers`
+* estimation: :mod:`~ladar_core.prep.lines` (line extraction), :mod:`~ladar_core.matchers`
   (thesis-exact and improved histogram correlation, Open3D ICP, paired lines),
-  :mod:`~ladar_core.odometry`;
-* files and data: :mod:`~ladar_core.io`, :mod:`~ladar_core.datasets`;
-* analysis: :mod:`~ladar_core.metrics`, :mod:`~ladar_core.experiments` (Monte Carlo sweeps),
-  :mod:`~ladar_core.noise`, :mod:`~ladar_core.results`, :mod:`~ladar_core.plotting`.
+  :mod:`~ladar_core.navigation.odometry`;
+* files and data: :mod:`~ladar_core.io`, :mod:`~ladar_core.io.datasets`;
+* analysis: :mod:`~ladar_core.evaluation.metrics`, :mod:`~ladar_core.evaluation.experiments` (Monte
+  Carlo sweeps),
+  :mod:`~ladar_core.evaluation.noise`, :mod:`~ladar_core.evaluation.results`,
+  :mod:`~ladar_core.plotting`.
 
 Conventions (frames, angles, poses) are stated once in :mod:`~ladar_core.frames`. Open3D is
-imported only by :mod:`~ladar_core.open3d_support`, lazily.
+imported only by :mod:`~ladar_core.sim.open3d_support`, lazily.
 """
 
 from importlib.metadata import PackageNotFoundError, version

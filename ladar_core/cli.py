@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .evaluation.metrics import read_relations, relation_closures, relation_errors, run_errors
 from .io import (
     FileFormatError,
     read_carmen,
@@ -43,17 +44,16 @@ from .io import (
 from .io.errors import check_outputs
 from .io.rosbag import read_rosbag_scans
 from .io.tum import quaternions_from_euler
-from .loops import close_loops
 from .matchers import MATCHERS, make_matcher
-from .metrics import read_relations, relation_closures, relation_errors, run_errors
-from .odometry import REVISIT_MODES, OdometryConfig, run_odometry
-from .quadrotor import PROFILE_NAMES, builtin_profile
+from .navigation.loops import close_loops
+from .navigation.odometry import REVISIT_MODES, OdometryConfig, run_odometry
 from .scan import ScanSequence
-from .scene import BUILTIN_SCENES, Scene2D, builtin_scene
-from .scene3d import Scene3D, extrude
-from .sensors import SENSORS, get_sensor
-from .simulate import simulate_run, simulate_run_3d
-from .trajectory import BUILTIN_TRAJECTORIES, Trajectory3D, builtin_trajectory
+from .sim.scene import BUILTIN_SCENES, Scene2D, builtin_scene
+from .sim.scene3d import Scene3D, extrude
+from .sim.sensors import SENSORS, get_sensor
+from .sim.simulate import simulate_run, simulate_run_3d
+from .sim.trajectory import BUILTIN_TRAJECTORIES, Trajectory3D, builtin_trajectory
+from .vehicle.quadrotor import PROFILE_NAMES, builtin_profile
 
 FLIGHT_ALTITUDE = 1.5
 """Height (m) at which a planar trajectory is flown in ``--mode 3d`` (level, mid-room)."""

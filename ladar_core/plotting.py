@@ -12,7 +12,7 @@ import numpy as np
 
 from .frames import rotation_2d, transform_points, wrap_angle
 from .scan import Scan
-from .scene import Scene2D
+from .sim.scene import Scene2D
 
 __all__ = [
     "BOOK_STYLE",
@@ -415,7 +415,8 @@ def plot_error_bands(
     Parameters
     ----------
     bands : pandas.DataFrame
-        One setting of :func:`ladar_core.experiments.summarize`: ``time`` (s) and, for each
+        One setting of :func:`ladar_core.evaluation.experiments.summarize`: ``time`` (s) and, for
+        each
         error ``e``, ``<e>_mean`` and ``<e>_std`` (metres; heading in radians).
     axes : sequence of matplotlib.axes.Axes, optional
         One per error; default a new figure with one row per error, sharing the time axis.

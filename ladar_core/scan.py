@@ -14,12 +14,14 @@ import functools
 import math
 import threading
 from collections.abc import Iterable, Iterator, Sequence
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
-from .frames import check_poses
-from .sensors import FULL_TURN, SensorModel
+from .frames import TWO_PI, check_poses
+
+if TYPE_CHECKING:
+    from .sim.sensors import SensorModel
 
 __all__ = ["Scan", "ScanSequence", "beam_directions"]
 
@@ -139,7 +141,7 @@ class Scan:
             raise ValueError("Expected finite beam angles")
         if angles.size > 1 and not np.all(np.diff(angles) > 0):
             raise ValueError("Expected strictly increasing beam angles")
-        if angles.size and angles[-1] - angles[0] > FULL_TURN + 1e-9:
+        if angles.size and angles[-1] - angles[0] > TWO_PI + 1e-9:
             raise ValueError("Expected beam angles spanning at most one revolution")
         for name in ("time", "scan_period"):
             if not math.isfinite(getattr(self, name)):
@@ -228,7 +230,7 @@ class Scan:
         if len(self) < 2:
             return False
         span = float(self.angles[-1] - self.angles[0])
-        return span + 1.5 * self.angular_resolution >= FULL_TURN
+        return span + 1.5 * self.angular_resolution >= TWO_PI
 
     @property
     def field_of_view(self) -> float:
@@ -237,12 +239,12 @@ class Scan:
         if len(self) < 2:
             return 0.0
         span = float(self.angles[-1] - self.angles[0])
-        return min(span + self.angular_resolution, FULL_TURN) if self.is_full_turn else span
+        return min(span + self.angular_resolution, TWO_PI) if self.is_full_turn else span
 
     @property
     def beam_times(self) -> np.ndarray:
         """Time of each beam, seconds, shape (n,)."""
-        return self.time + (self.angles - self.angles[0]) / FULL_TURN * self.scan_period
+        return self.time + (self.angles - self.angles[0]) / TWO_PI * self.scan_period
 
     def points(self, valid_only: bool = True) -> np.ndarray:
         """Return points in the sensor frame.

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from ladar_core import datasets
+from ladar_core.io import datasets
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -49,7 +49,7 @@ def executed(tmp_path_factory):
     import jupytext
     import papermill
 
-    from ladar_core.results import read_results
+    from ladar_core.evaluation.results import read_results
 
     out = tmp_path_factory.mktemp("book")
     cache: dict[str, dict] = {}

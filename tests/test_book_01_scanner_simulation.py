@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from ladar_core.raycast import cast_rays
-from ladar_core.scene import builtin_scene
-from ladar_core.sensors import get_sensor
+from ladar_core.sim.raycast import cast_rays
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.sensors import get_sensor
 
 
 @pytest.mark.notebook

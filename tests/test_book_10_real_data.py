@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ladar_core import datasets
+from ladar_core.evaluation.metrics import read_relations
+from ladar_core.io import datasets
 from ladar_core.matchers import MATCHERS
-from ladar_core.metrics import read_relations
 
 QUICK_SCANS = 1200  # the chapter's default prefix in quick mode
 LOGS = ("intel", "aces")

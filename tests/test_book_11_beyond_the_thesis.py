@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from ladar_core import datasets
+from ladar_core.io import datasets
 from ladar_core.matchers import MATCHERS
 
 QUICK_SCANS = {"profile1": 150, "profile3": 150, "hallway": 300}  # 15 s and 30 s at 10 Hz

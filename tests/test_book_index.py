@@ -6,7 +6,7 @@ import pytest
 from conftest import ROOT
 from test_book import CHAPTERS
 
-from ladar_core.results import STATUSES, target_refs
+from ladar_core.evaluation.results import STATUSES, target_refs
 
 
 @pytest.fixture(scope="module")

@@ -14,9 +14,9 @@ import pytest
 from ladar_core.cli import main
 from ladar_core.frames import relative
 from ladar_core.io import read_carmen, read_tum, write_scene, write_trajectory_csv, write_tum
-from ladar_core.scene import builtin_scene
-from ladar_core.scene3d import builtin_scene_3d
-from ladar_core.trajectory import trajectory_from_waypoints
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.scene3d import builtin_scene_3d
+from ladar_core.sim.trajectory import trajectory_from_waypoints
 
 
 def _simulate(*args) -> int:

@@ -15,7 +15,7 @@ import pytest
 from ladar_core import cli
 from ladar_core.io import read_carmen, read_tum, write_tum
 from ladar_core.io.errors import atomic_output, check_outputs, open_text
-from ladar_core.odometry import select_scans
+from ladar_core.navigation.odometry import select_scans
 
 
 def _ladar(*args, cwd=None):
@@ -280,7 +280,7 @@ def test_a_user_error_is_not_an_internal_error(capsys, tmp_path):
 
 
 def test_a_3d_scene_with_huge_coordinates_is_refused():
-    from ladar_core.scene3d import Scene3D, builtin_scene_3d
+    from ladar_core.sim.scene3d import Scene3D, builtin_scene_3d
 
     room = builtin_scene_3d("room100")
     with pytest.raises(ValueError, match=r"coordinate of 1e\+200 m"):

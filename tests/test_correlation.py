@@ -82,7 +82,7 @@ def test_soft_histogram_refuses_non_finite_values_and_mismatched_weights():
 
 
 def test_rotation_peak_searches_its_window_across_the_wrap_and_reports_the_runner_up():
-    from ladar_core.matchers.kernels import rotation_peak
+    from ladar_core.kernels import rotation_peak
 
     curve = np.zeros(360)
     curve[[358, 3, 10, 180]] = [5.0, 4.0, 2.0, 9.0]  # the 180 is outside every window below
@@ -98,7 +98,7 @@ def test_rotation_peak_searches_its_window_across_the_wrap_and_reports_the_runne
 
 
 def test_translation_peaks_take_the_deviation_from_the_expected_shift_modulo_the_window():
-    from ladar_core.matchers.kernels import translation_peaks
+    from ladar_core.kernels import translation_peaks
 
     window, n = 4.0, 400
     shifts = np.arange(n) * window / n

@@ -6,7 +6,7 @@ import shutil
 
 import pytest
 
-from ladar_core import datasets
+from ladar_core.io import datasets
 
 
 @pytest.fixture

@@ -1,4 +1,5 @@
-"""Tests for ladar_core.experiments: trials, seeded sweeps on executors, the cache, statistics."""
+"""Tests for ladar_core.evaluation.experiments: trials, seeded sweeps on executors, the cache,
+statistics."""
 
 import concurrent.futures
 import dataclasses
@@ -9,8 +10,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ladar_core import experiments
-from ladar_core.experiments import (
+from ladar_core.evaluation import experiments
+from ladar_core.evaluation.experiments import (
     THESIS_ODOMETRY,
     Trial,
     cache_key,
@@ -24,10 +25,10 @@ from ladar_core.experiments import (
     trial_seeds,
 )
 from ladar_core.frames import relative
-from ladar_core.odometry import OdometryConfig
-from ladar_core.quadrotor import builtin_profile, check_clearance
-from ladar_core.scene import builtin_scene
-from ladar_core.trajectory import Trajectory3D, builtin_trajectory
+from ladar_core.navigation.odometry import OdometryConfig
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.trajectory import Trajectory3D, builtin_trajectory
+from ladar_core.vehicle.quadrotor import builtin_profile, check_clearance
 
 # Short runs: 2 s of the ant loop (20 scans at 10 Hz) with the fast thesis-exact matcher.
 SMALL = Trial(trajectory="ant-loop", duration=2.0, noise=0.02, filter_setting=10)

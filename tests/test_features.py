@@ -8,11 +8,11 @@ import math
 import numpy as np
 import pytest
 
-from ladar_core.matchers.features import local_geometry, split_runs
+from ladar_core.prep.features import local_geometry, split_runs
 from ladar_core.scan import Scan
-from ladar_core.scene import builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_scan
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_scan
 
 
 def _fits_by_definition(points, bearings, run, half_window, max_extent, min_neighbours, min_lin):

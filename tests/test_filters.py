@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ladar_core.experiments import Trial
-from ladar_core.filters import MAX_FILTER_SETTING, check_filter_setting, moving_average
+from ladar_core.evaluation.experiments import Trial
 from ladar_core.matchers import HistogramConfig, ThesisConfig
+from ladar_core.prep.filters import MAX_FILTER_SETTING, check_filter_setting, moving_average
 
 POINTS = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 3.0], [3.0, 0.0], [4.0, 6.0]])
 

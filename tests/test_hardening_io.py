@@ -12,16 +12,16 @@ import sys
 import numpy as np
 import pytest
 
+from ladar_core.evaluation.metrics import Relations, relation_closures, relation_errors, run_errors
 from ladar_core.frames import relative
 from ladar_core.io import FileFormatError, read_scene, read_trajectory_csv, read_tum, write_tum
 from ladar_core.io.rosbag import read_rosbag_scans, write_rosbag_scans
-from ladar_core.metrics import Relations, relation_closures, relation_errors, run_errors
 from ladar_core.scan import Scan, ScanSequence
-from ladar_core.scene import MAX_COORDINATE, Scene2D, builtin_scene
-from ladar_core.scene3d import extrude
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_run, simulate_run_3d
-from ladar_core.trajectory import Trajectory2D, Trajectory3D
+from ladar_core.sim.scene import MAX_COORDINATE, Scene2D, builtin_scene
+from ladar_core.sim.scene3d import extrude
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_run, simulate_run_3d
+from ladar_core.sim.trajectory import Trajectory2D, Trajectory3D
 
 
 def _one_line(exc: BaseException) -> str:
@@ -361,7 +361,7 @@ def test_scenes_beyond_the_coordinate_limit_are_refused(segments, circles, says)
 
 
 def test_a_scene_at_the_coordinate_limit_still_casts():
-    from ladar_core.raycast import cast_rays
+    from ladar_core.sim.raycast import cast_rays
 
     limit = MAX_COORDINATE
     scene = Scene2D([[[-limit, 5.0], [limit, 5.0]]], circles=[[0.0, -limit + 1.0, limit - 3.0]])
@@ -396,7 +396,7 @@ def test_a_run_too_long_to_simulate_is_refused_before_allocating():
 
 
 def test_the_simulation_limit_is_on_scans_times_beams(monkeypatch):
-    from ladar_core import simulate
+    from ladar_core.sim import simulate
 
     sensor = get_sensor("ld-oem-1000")  # 720 beams at 10 Hz
     walk = Trajectory2D([0.0, 2.0], [[10, 10, 0], [11, 10, 0]])

@@ -14,10 +14,10 @@ import numpy as np
 import pytest
 
 from ladar_core.io import FileFormatError, read_carmen, write_carmen
-from ladar_core.scene import builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_run
-from ladar_core.trajectory import builtin_trajectory
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_run
+from ladar_core.sim.trajectory import builtin_trajectory
 
 INTEL_NO_RETURN = 81.83
 

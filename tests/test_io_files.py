@@ -16,8 +16,8 @@ from ladar_core.io import (
     write_trajectory_csv,
     write_tum,
 )
-from ladar_core.scene import BUILTIN_SCENES, builtin_scene
-from ladar_core.trajectory import builtin_trajectory
+from ladar_core.sim.scene import BUILTIN_SCENES, builtin_scene
+from ladar_core.sim.trajectory import builtin_trajectory
 
 
 def test_tum_round_trip_of_planar_poses(tmp_path):

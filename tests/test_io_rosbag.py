@@ -123,7 +123,7 @@ def test_ladar_odometry_reads_a_bag_like_the_log(tmp_path, intel_part, intel_log
     from_bag = read_tum(tmp_path / "bag.tum")
     assert len(from_bag) == len(intel_part)
     from ladar_core.matchers import HistogramMatcher
-    from ladar_core.odometry import run_odometry
+    from ladar_core.navigation.odometry import run_odometry
 
     from_log = run_odometry(intel_part, HistogramMatcher())
     np.testing.assert_allclose(from_bag.poses_2d()[:, :2], from_log.poses[:, :2], atol=2e-3)

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from ladar_core.lines import (
+from ladar_core.prep.lines import (
     LineConfig,
     LineSet,
     chi2_quantile,
@@ -16,9 +16,9 @@ from ladar_core.lines import (
     window_fidelity,
 )
 from ladar_core.scan import Scan
-from ladar_core.scene import Scene2D, builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_scan
+from ladar_core.sim.scene import Scene2D, builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_scan
 
 # Exact ranges: no quantization, so that noise-free scans lie exactly on their walls.
 LD_OEM = get_sensor("ld-oem-1000").replace(range_resolution=0.0)

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 from ladar_core.frames import compose, relative
-from ladar_core.loops import LoopClosureConfig, close_loops, range_descriptor
-from ladar_core.odometry import OdometryResult
-from ladar_core.scene import builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_scan
+from ladar_core.navigation.loops import LoopClosureConfig, close_loops, range_descriptor
+from ladar_core.navigation.odometry import OdometryResult
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_scan
 
 SENSOR = get_sensor("ld-oem-1000")
 
@@ -177,10 +177,10 @@ def test_the_whole_real_logs_reach_the_scan_matching_row_with_their_loops_closed
     request, log_name, full_limit
 ):
     """Kümmerle's "scan matching" row on all relations (issue 5), odometry alone far above it."""
-    from ladar_core import datasets
+    from ladar_core.evaluation.metrics import read_relations, relation_errors
+    from ladar_core.io import datasets
     from ladar_core.matchers import make_matcher
-    from ladar_core.metrics import read_relations, relation_errors
-    from ladar_core.odometry import run_odometry
+    from ladar_core.navigation.odometry import run_odometry
 
     log = request.getfixturevalue(f"{log_name}_log")
     relations = read_relations(datasets.find(f"radish/{log_name}.relations"))
@@ -202,9 +202,9 @@ def test_a_simulated_loop_of_a_spinning_scanner_is_closed_on_deskewed_scans():
     """The ANT room's loop at 10 Hz with in-scan motion: the odometry compensates the sweep,
     and so must the loop matches, or their bias pulls the graph off."""
     from ladar_core.matchers import make_matcher
-    from ladar_core.odometry import OdometryConfig, run_odometry
-    from ladar_core.simulate import simulate_run
-    from ladar_core.trajectory import builtin_trajectory
+    from ladar_core.navigation.odometry import OdometryConfig, run_odometry
+    from ladar_core.sim.simulate import simulate_run
+    from ladar_core.sim.trajectory import builtin_trajectory
 
     run = simulate_run(
         builtin_scene("ant"),
@@ -229,8 +229,8 @@ def test_a_simulated_loop_of_a_spinning_scanner_is_closed_on_deskewed_scans():
 
 
 def test_steps_the_odometry_was_unsure_of_are_weak_where_it_was():
-    from ladar_core.loops import _weak_axes
     from ladar_core.matchers.base import MatchResult
+    from ladar_core.navigation.loops import _weak_axes
 
     def match(usable=True, along_x=False, along_y=False):
         return MatchResult(np.zeros(3), usable, degenerate_x=along_x, degenerate_y=along_y)

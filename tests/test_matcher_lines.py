@@ -14,12 +14,12 @@ from ladar_core.cli import main
 from ladar_core.frames import compose, relative, wrap_angle
 from ladar_core.io import read_tum
 from ladar_core.matchers import MATCHERS, LineMatcher, MotionPrior, make_matcher
-from ladar_core.odometry import OdometryConfig, run_odometry
+from ladar_core.navigation.odometry import OdometryConfig, run_odometry
 from ladar_core.scan import Scan
-from ladar_core.scene import Scene2D, builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_run, simulate_scan
-from ladar_core.trajectory import builtin_trajectory
+from ladar_core.sim.scene import Scene2D, builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_run, simulate_scan
+from ladar_core.sim.trajectory import builtin_trajectory
 
 LD_OEM = get_sensor("ld-oem-1000")
 EXACT = LD_OEM.replace(range_resolution=0.0)

@@ -17,9 +17,9 @@ from ladar_core.matchers import (
     make_matcher,
 )
 from ladar_core.scan import Scan
-from ladar_core.scene import Scene2D, builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_scan
+from ladar_core.sim.scene import Scene2D, builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_scan
 
 LD_OEM = get_sensor("ld-oem-1000")
 LMS = get_sensor("lms-200")
@@ -389,7 +389,7 @@ def test_a_reference_reused_as_keyframe_gives_the_match_from_scratch():
 
 
 def test_the_closed_form_3x3_solve_inverse_and_2x2_eigen_agree_with_lapack():
-    from ladar_core.matchers.kernels import _solve_damped, eigh_2x2, information_summary
+    from ladar_core.kernels import _solve_damped, eigh_2x2, information_summary
 
     rng = np.random.default_rng(12)
     damping = np.diag([1.0, 1.0, 0.0])
@@ -424,7 +424,7 @@ def test_the_closed_form_3x3_solve_inverse_and_2x2_eigen_agree_with_lapack():
 
 
 def test_refinement_reports_normal_equations_without_a_rotation_as_singular():
-    from ladar_core.matchers import kernels
+    from ladar_core import kernels
 
     # Walls seen only head-on: every normal points through the sensor, so no residual changes
     # with the rotation and the normal matrix has a zero rotation row (exactly: n x q = 0).
@@ -462,7 +462,7 @@ def test_refinement_reports_normal_equations_without_a_rotation_as_singular():
     ],
 )
 def test_the_walk_round_the_beams_finds_the_nearest_beam_from_any_start(n, step_deg, start):
-    from ladar_core.matchers import kernels
+    from ladar_core import kernels
 
     rng = np.random.default_rng(7)
     step = np.radians(step_deg)

@@ -10,15 +10,15 @@ import sys
 import numpy as np
 import pytest
 
-from ladar_core.frames import compose, relative
-from ladar_core.io import FileFormatError, write_tum
-from ladar_core.metrics import (
+from ladar_core.evaluation.metrics import (
     read_relations,
     relation_closures,
     relation_errors,
     relation_trajectory,
     run_errors,
 )
+from ladar_core.frames import compose, relative
+from ladar_core.io import FileFormatError, write_tum
 
 
 def _write_relations(path, rows):
@@ -118,7 +118,7 @@ def test_relation_trajectory_glues_the_relations_into_the_true_poses(tmp_path):
 
 
 def test_the_metric_reproduces_the_published_wheel_odometry_numbers(intel_log, aces_log):
-    from ladar_core import datasets
+    from ladar_core.io import datasets
 
     expected = {"intel": (0.023, 1.50), "aces": (0.037, 0.87)}  # data README, spans <= 10 s
     for name, log in (("intel", intel_log), ("aces", aces_log)):

@@ -8,15 +8,15 @@ import math
 import numpy as np
 import pytest
 
-from ladar_core.deskew import deskew, pose_after
 from ladar_core.frames import compose, relative, transform_points, wrap_angle
 from ladar_core.matchers import HistogramMatcher, MatchResult, ThesisHistogramMatcher
-from ladar_core.odometry import OdometryConfig, run_odometry, select_scans
+from ladar_core.navigation.odometry import OdometryConfig, run_odometry, select_scans
+from ladar_core.prep.deskew import deskew, pose_after
 from ladar_core.scan import ScanSequence
-from ladar_core.scene import builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_run
-from ladar_core.trajectory import Trajectory2D, builtin_trajectory
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_run
+from ladar_core.sim.trajectory import Trajectory2D, builtin_trajectory
 
 LD_OEM = get_sensor("ld-oem-1000")
 
@@ -138,9 +138,9 @@ def test_no_scans_is_an_error():
 
 
 def test_levelling_with_an_ins_removes_the_tilt_error():
-    from ladar_core.quadrotor import builtin_profile
-    from ladar_core.scene3d import builtin_scene_3d
-    from ladar_core.simulate import simulate_run_3d
+    from ladar_core.sim.scene3d import builtin_scene_3d
+    from ladar_core.sim.simulate import simulate_run_3d
+    from ladar_core.vehicle.quadrotor import builtin_profile
 
     flight = builtin_profile("profile1").trajectory
     keep = flight.times <= 20.0

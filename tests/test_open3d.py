@@ -7,7 +7,7 @@ import subprocess
 import sys
 
 CAST_A_BOX = """
-from ladar_core.open3d_support import import_open3d
+from ladar_core.sim.open3d_support import import_open3d
 import numpy as np
 o3d = import_open3d()
 scene = o3d.t.geometry.RaycastingScene()
@@ -36,7 +36,8 @@ def test_open3d_raycasts_in_a_fresh_process():
 
 def test_core_modules_do_not_import_open3d_or_matplotlib():
     code = (
-        "import sys, ladar_core.simulate, ladar_core.io, ladar_core.raycast, ladar_core.cli;"
+        "import sys, ladar_core.sim.simulate, ladar_core.io, ladar_core.sim.raycast;"
+        "import ladar_core.cli;"
         "print('open3d' in sys.modules, 'matplotlib' in sys.modules)"
     )
     result = subprocess.run(

@@ -6,11 +6,11 @@ Open3D casts in float32. Two roundings separate its answer from ours:
   a direction (6e-8 rad) or an origin (1e-6 m) moves the hit by up to ``(|do| + t |dd|) / sin``
   of the incidence angle, which reaches 4.5e-5 m in the samples below. The strict comparison
   therefore casts, with our caster, the very rays Open3D casts
-  (:func:`~ladar_core.open3d_support.float32_rays`); a second test checks that, for the
+  (:func:`~ladar_core.sim.open3d_support.float32_rays`); a second test checks that, for the
   original float64 rays, the rays' rounding is all that separates the two;
 * Embree's own float32 arithmetic: up to about 2.3e-7 of the range (4 float32 ulps) in the
   samples below. The mesh is built relative to the centre of the scene
-  (:func:`~ladar_core.open3d_support.scene_to_open3d`) so that the vertices, on a metre grid,
+  (:func:`~ladar_core.sim.open3d_support.scene_to_open3d`) so that the vertices, on a metre grid,
   are exact in float32.
 
 With both accounted for, the rays from inside the ANT room (all shorter than 30 m) agree within
@@ -27,11 +27,11 @@ import math
 import numpy as np
 import pytest
 
-from ladar_core.open3d_support import cast_rays_open3d, float32_rays, scene_to_open3d
-from ladar_core.raycast3d import beam_directions, cast_rays_3d
-from ladar_core.scene import Scene2D
-from ladar_core.scene3d import Scene3D, builtin_scene_3d, extrude
-from ladar_core.sensors import get_sensor
+from ladar_core.sim.open3d_support import cast_rays_open3d, float32_rays, scene_to_open3d
+from ladar_core.sim.raycast3d import beam_directions, cast_rays_3d
+from ladar_core.sim.scene import Scene2D
+from ladar_core.sim.scene3d import Scene3D, builtin_scene_3d, extrude
+from ladar_core.sim.sensors import get_sensor
 
 DEG = math.pi / 180.0
 ANGLES = get_sensor("ld-oem-1000").beam_angles()  # 720 beams per pose

@@ -20,9 +20,9 @@ from ladar_core.plotting import (
     plot_histogram_pair,
     plot_thesis_match,
 )
-from ladar_core.scene import builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_scan
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_scan
 
 
 @pytest.fixture(autouse=True)

@@ -4,7 +4,11 @@ import numpy as np
 import pytest
 
 from ladar_core.frames import compose, relative
-from ladar_core.posegraph import _errors_and_jacobians, diagonal_information, optimize_pose_graph
+from ladar_core.navigation.posegraph import (
+    _errors_and_jacobians,
+    diagonal_information,
+    optimize_pose_graph,
+)
 
 
 def _square_run(rng, n=40, noise=0.002, turn_bias=0.01):

@@ -1,4 +1,5 @@
-"""Tests for ladar_core.quadrotor: the model, its controller and integrator, the profiles."""
+"""Tests for ladar_core.vehicle.quadrotor: the model, its controller and integrator, the
+profiles."""
 
 import math
 
@@ -7,7 +8,9 @@ import pytest
 
 from ladar_core.frames import nav_from_body_dcm
 from ladar_core.io import FileFormatError
-from ladar_core.quadrotor import (
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.trajectory import Trajectory3D
+from ladar_core.vehicle.quadrotor import (
     COMMAND_COLUMNS,
     PROFILE_NAMES,
     PROFILE_SHIFT,
@@ -29,8 +32,6 @@ from ladar_core.quadrotor import (
     state_derivative,
     write_commands,
 )
-from ladar_core.scene import builtin_scene
-from ladar_core.trajectory import Trajectory3D
 
 PARAMS = QuadrotorParams()
 HOVER = PARAMS.hover_thrust

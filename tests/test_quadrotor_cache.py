@@ -8,8 +8,8 @@ import shutil
 import numpy as np
 import pytest
 
-from ladar_core import quadrotor
-from ladar_core.quadrotor import (
+from ladar_core.vehicle import quadrotor
+from ladar_core.vehicle.quadrotor import (
     CACHE_ENV,
     PROFILE_NAMES,
     builtin_profile,

@@ -1,4 +1,4 @@
-"""Tests for ladar_core.raycast against analytic answers and the scalar reference."""
+"""Tests for ladar_core.sim.raycast against analytic answers and the scalar reference."""
 
 import math
 
@@ -7,8 +7,8 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from ladar_core.raycast import cast_ray_reference, cast_rays
-from ladar_core.scene import Scene2D, builtin_scene
+from ladar_core.sim.raycast import cast_ray_reference, cast_rays
+from ladar_core.sim.scene import Scene2D, builtin_scene
 
 NO_SEGMENTS = np.empty((0, 2, 2))
 

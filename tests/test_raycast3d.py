@@ -12,16 +12,16 @@ import math
 import numpy as np
 import pytest
 
-from ladar_core.attitude import level_scan, tilted_range
 from ladar_core.frames import beam_end_points_nav, nav_from_body_dcm
-from ladar_core.raycast import cast_rays
-from ladar_core.raycast3d import beam_directions, cast_rays_3d
+from ladar_core.prep.levelling import level_scan, tilted_range
 from ladar_core.scan import Scan
-from ladar_core.scene import BUILTIN_SCENES, Scene2D, builtin_scene
-from ladar_core.scene3d import Scene3D, builtin_scene_3d, extrude
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import simulate_run, simulate_run_3d
-from ladar_core.trajectory import Trajectory3D, builtin_trajectory
+from ladar_core.sim.raycast import cast_rays
+from ladar_core.sim.raycast3d import beam_directions, cast_rays_3d
+from ladar_core.sim.scene import BUILTIN_SCENES, Scene2D, builtin_scene
+from ladar_core.sim.scene3d import Scene3D, builtin_scene_3d, extrude
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import simulate_run, simulate_run_3d
+from ladar_core.sim.trajectory import Trajectory3D, builtin_trajectory
 
 DEG = math.pi / 180.0
 LD_OEM = get_sensor("ld-oem-1000")

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from conftest import ROOT
 
-from ladar_core.results import (
+from ladar_core.evaluation.results import (
     collect_reproduction,
     read_results,
     reproduction_row,

@@ -1,4 +1,4 @@
-"""Tests for ladar_core.scene: validation, serialisation, distances and the built-in layouts."""
+"""Tests for ladar_core.sim.scene: validation, serialisation, distances and the built-in layouts."""
 
 import json
 import math
@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from ladar_core.raycast import cast_rays
-from ladar_core.scene import BUILTIN_SCENES, SCENE_SCHEMA, SCENE_VERSION, Scene2D, builtin_scene
+from ladar_core.sim.raycast import cast_rays
+from ladar_core.sim.scene import BUILTIN_SCENES, SCENE_SCHEMA, SCENE_VERSION, Scene2D, builtin_scene
 
 BUILTINS = sorted(BUILTIN_SCENES)
 

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from ladar_core.io import FileFormatError, read_scene, write_scene
-from ladar_core.scene import BUILTIN_SCENES, Scene2D, builtin_scene
-from ladar_core.scene3d import (
+from ladar_core.sim.scene import BUILTIN_SCENES, Scene2D, builtin_scene
+from ladar_core.sim.scene3d import (
     SCENE3D_SCHEMA,
     SCENE3D_VERSION,
     Scene3D,

@@ -1,4 +1,4 @@
-"""Tests for ladar_core.sensors (the scanner models) and the sensor-built Scan geometry."""
+"""Tests for ladar_core.sim.sensors (the scanner models) and the sensor-built Scan geometry."""
 
 import dataclasses
 import math
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from ladar_core.scan import Scan, ScanSequence
-from ladar_core.sensors import SENSORS, SensorModel, get_sensor
+from ladar_core.sim.sensors import SENSORS, SensorModel, get_sensor
 
 # name: (n_beams, step deg, first beam deg, last beam deg, max range m, rate Hz)
 EXPECTED_GEOMETRY = {

@@ -1,4 +1,4 @@
-"""Tests for ladar_core.simulate: range errors, scan timing, single scans and whole runs."""
+"""Tests for ladar_core.sim.simulate: range errors, scan timing, single scans and whole runs."""
 
 import math
 
@@ -6,16 +6,16 @@ import numpy as np
 import pytest
 
 from ladar_core.scan import Scan, ScanSequence
-from ladar_core.scene import Scene2D, builtin_scene
-from ladar_core.sensors import get_sensor
-from ladar_core.simulate import (
+from ladar_core.sim.scene import Scene2D, builtin_scene
+from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.simulate import (
     SimulatedRun,
     apply_range_errors,
     scan_times,
     simulate_run,
     simulate_scan,
 )
-from ladar_core.trajectory import Trajectory2D, builtin_trajectory, stationary
+from ladar_core.sim.trajectory import Trajectory2D, builtin_trajectory, stationary
 
 LD = get_sensor("ld-oem-1000")
 LD_EXACT = LD.replace(range_resolution=0.0)  # no quantization: exact geometry

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ladar_core.timestamps import analyse_timestamps
+from ladar_core.evaluation.timestamps import analyse_timestamps
 
 
 def test_dropped_frames_and_effective_rate():

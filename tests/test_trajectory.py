@@ -1,4 +1,4 @@
-"""Tests for ladar_core.trajectory: interpolation, constructors and the built-in paths."""
+"""Tests for ladar_core.sim.trajectory: interpolation, constructors and the built-in paths."""
 
 import math
 
@@ -8,8 +8,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from ladar_core.frames import wrap_angle
-from ladar_core.scene import builtin_scene
-from ladar_core.trajectory import (
+from ladar_core.sim.scene import builtin_scene
+from ladar_core.sim.trajectory import (
     BUILTIN_TRAJECTORIES,
     Trajectory2D,
     Trajectory3D,

@@ -53,7 +53,7 @@ import numpy as np
 
 from ..frames import compose, relative
 from ..scan import Scan, ScanSequence
-from ..sensors import FULL_TURN
+from ..sim.sensors import FULL_TURN
 from .errors import FileFormatError, numbered_lines, open_text
 
 __all__ = ["LaserLog", "SkippedLine", "read_carmen", "write_carmen"]

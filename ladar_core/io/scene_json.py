@@ -1,13 +1,13 @@
-"""Scene files: the versioned JSON documents of :meth:`ladar_core.scene.Scene2D.to_dict`
-(schema ``ladar-scene``) and :meth:`ladar_core.scene3d.Scene3D.to_dict` (``ladar-scene-3d``)."""
+"""Scene files: the versioned JSON documents of :meth:`ladar_core.sim.scene.Scene2D.to_dict`
+(schema ``ladar-scene``) and :meth:`ladar_core.sim.scene3d.Scene3D.to_dict` (``ladar-scene-3d``)."""
 
 from __future__ import annotations
 
 import json
 import os
 
-from ..scene import SCENE_SCHEMA, Scene2D
-from ..scene3d import SCENE3D_SCHEMA, Scene3D
+from ..sim.scene import SCENE_SCHEMA, Scene2D
+from ..sim.scene3d import SCENE3D_SCHEMA, Scene3D
 from .errors import FileFormatError, open_text
 
 __all__ = ["read_scene", "write_scene"]

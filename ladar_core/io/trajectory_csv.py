@@ -9,7 +9,7 @@ import os
 
 import numpy as np
 
-from ..trajectory import Trajectory2D
+from ..sim.trajectory import Trajectory2D
 from .errors import FileFormatError, open_text
 
 __all__ = ["read_trajectory_csv", "write_trajectory_csv"]

@@ -11,7 +11,7 @@ import os
 import numpy as np
 
 from ..frames import check_poses
-from ..trajectory import Trajectory2D
+from ..sim.trajectory import Trajectory2D
 from .errors import FileFormatError, numbered_lines, open_text
 
 __all__ = [
@@ -109,7 +109,8 @@ def write_tum(path, times, poses, *, precision: int = 6, sort: bool = False) -> 
         Decimals of every field.
     sort : bool
         Write the rows sorted by time, as the ``evo`` tools and
-        :func:`ladar_core.metrics.run_errors` want them (a stable sort: rows with the same stamp
+        :func:`ladar_core.evaluation.metrics.run_errors` want them (a stable sort: rows with the
+        same stamp
         keep their order). By default (``False``) the rows are written as given.
     """
     times = np.asarray(times, dtype=float).reshape(-1)

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from . import kernels
+from .. import kernels
 
 __all__ = [
     "circular_correlation",

@@ -33,13 +33,13 @@ import math
 
 import numpy as np
 
-from ..filters import check_filter_setting, moving_average
+from .. import kernels
 from ..frames import wrap_angle
+from ..prep.features import LocalGeometry, local_geometry
+from ..prep.filters import check_filter_setting, moving_average
 from ..scan import Scan
-from . import kernels
 from .base import Matcher, MatchResult, MotionPrior, configured
 from .correlation import gaussian_spectrum
-from .features import LocalGeometry, local_geometry
 
 __all__ = ["HistogramConfig", "HistogramMatcher"]
 

@@ -14,10 +14,10 @@ import math
 
 import numpy as np
 
-from ..open3d_support import import_open3d
+from ..prep.features import local_geometry
 from ..scan import Scan
+from ..sim.open3d_support import import_open3d
 from .base import Matcher, MatchResult, MotionPrior, configured
-from .features import local_geometry
 
 __all__ = ["IcpConfig", "IcpMatcher"]
 

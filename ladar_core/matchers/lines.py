@@ -5,7 +5,7 @@ search window for each line found between two consecutive scans. By using the an
 line, and the distance to the point normal to the line, rotation and movement could be
 extracted". Here, step by step:
 
-1. **Lines** of each scan (:func:`ladar_core.lines.extract_lines`), in the Hough form
+1. **Lines** of each scan (:func:`ladar_core.prep.lines.extract_lines`), in the Hough form
    ``(rho, theta)`` with their covariances.
 2. **Candidate pairs**: the current scan's lines are moved into the reference frame by the prior
    (zero motion without one); a reference line and a current line are a candidate pair when
@@ -38,7 +38,7 @@ import math
 
 import numpy as np
 
-from ..lines import LineConfig, LineSet, check_fields, extract_lines
+from ..prep.lines import LineConfig, LineSet, check_fields, extract_lines
 from ..scan import Scan
 from .base import Matcher, MatchResult, MotionPrior
 
@@ -124,7 +124,7 @@ class LineMatcher(Matcher):
     config : LineMatcherConfig, optional
     **settings
         Overrides of :class:`LineMatcherConfig` fields, or of the extraction's
-        :class:`~ladar_core.lines.LineConfig` fields (e.g. ``range_sigma=0.01``).
+        :class:`~ladar_core.prep.lines.LineConfig` fields (e.g. ``range_sigma=0.01``).
 
     Raises
     ------

@@ -14,7 +14,7 @@ The ten steps, on two scans (reference 1, current 2):
 8. the same for y;
 9. correlation for y;
 10. the translation turned back by alpha into scan 1's frame (and by the heading into the
-    navigation frame, which :mod:`ladar_core.odometry` does with eq 3.6).
+    navigation frame, which :mod:`ladar_core.navigation.odometry` does with eq 3.6).
 
 A correlation whose maximum is not unique is an unusable match (section 3.3: "it does not
 always determine a single value for the maximum correlation. When this occurs the result is not
@@ -31,8 +31,8 @@ import math
 
 import numpy as np
 
-from ..filters import check_filter_setting, moving_average
 from ..frames import rotation_2d, wrap_angle
+from ..prep.filters import check_filter_setting, moving_average
 from ..scan import Scan
 from .base import Matcher, MatchResult, MotionPrior, configured
 from .correlation import circular_histogram, unique_argmax

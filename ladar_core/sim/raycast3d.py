@@ -3,7 +3,7 @@
 Every ray is ``origin + t d`` with ``d`` a unit vector and ``t > 0``; its range is the smallest
 ``t`` at which it meets a bounded plane (its plane inside its box), the floor, the ceiling or a
 vertical cylinder between them, or ``inf`` when it meets nothing closer than the maximum range.
-As in :mod:`ladar_core.raycast`, the computation is vectorized over rays *and* primitives, in
+As in :mod:`ladar_core.sim.raycast`, the computation is vectorized over rays *and* primitives, in
 blocks of rays small enough for a block against all primitives to stay in cache.
 
 The scan plane is the body x-y plane: beam ``a`` points along ``(cos a, sin a, 0)`` in the body
@@ -29,7 +29,7 @@ import weakref
 
 import numpy as np
 
-from .frames import check_attitudes, check_poses, nav_from_body_dcm
+from ..frames import check_attitudes, check_poses, nav_from_body_dcm
 from .scene3d import Scene3D
 
 __all__ = ["beam_directions", "cast_rays_3d"]

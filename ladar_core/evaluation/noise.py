@@ -12,7 +12,7 @@ import dataclasses
 
 import numpy as np
 
-from .scan import ScanSequence
+from ..scan import ScanSequence
 
 __all__ = ["BeamStatistics", "beam_statistics", "stationary_stretches"]
 

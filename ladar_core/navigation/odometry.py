@@ -19,7 +19,7 @@ eq 3.6: each body-frame translation is turned into the navigation frame by the c
   the scan's pose comes from it. A run that comes back to where it has been then stops
   adding error there. It is odometry still: no pose before the current one is changed, so a pose
   can jump by up to ``revisit_correction`` when a revisit corrects it;
-* compensates the in-scan motion of spinning scanners (:func:`ladar_core.deskew.deskew`) with
+* compensates the in-scan motion of spinning scanners (:func:`ladar_core.prep.deskew.deskew`) with
   each scan's own velocity, estimated by a previous pass over the sequence;
 * skips unusable matches and counts them with their reasons: the scan gets the predicted pose
   (the thesis: "the result is not appropriate to include as an update"); when a match against the
@@ -38,11 +38,11 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from .attitude import level_scan
-from .deskew import deskew
-from .frames import compose, relative, wrap_angle
-from .matchers.base import Matcher, MatchResult, MotionPrior
-from .scan import Scan
+from ..frames import compose, relative, wrap_angle
+from ..matchers.base import Matcher, MatchResult, MotionPrior
+from ..prep.deskew import deskew
+from ..prep.levelling import level_scan
+from ..scan import Scan
 
 __all__ = ["REVISIT_MODES", "OdometryConfig", "OdometryResult", "run_odometry", "select_scans"]
 
@@ -219,7 +219,7 @@ class OdometryResult:
         and rad/s (the last scan keeps the one before; a step stamped less than half the typical
         interval after the one before, as after a time stamp that stepped back, counts the
         typical interval: it would make a jitter of the clock a huge speed). What
-        :func:`ladar_core.deskew.deskew` needs."""
+        :func:`ladar_core.prep.deskew.deskew` needs."""
         own = np.zeros((self.indices.size, 3))
         if self.indices.size > 1:
             dts = np.diff(self.times)
@@ -308,8 +308,9 @@ def run_odometry(
     config : OdometryConfig, optional
     ins : object with ``interpolate(times) -> (positions, attitudes)``, optional
         An attitude source such as an INS, for instance a
-        :class:`~ladar_core.trajectory.Trajectory3D`: every scan is levelled with its roll and
-        pitch at each beam's time (:func:`ladar_core.attitude.level_scan`, the thesis's remedy for
+        :class:`~ladar_core.sim.trajectory.Trajectory3D`: every scan is levelled with its roll and
+        pitch at each beam's time (:func:`ladar_core.prep.levelling.level_scan`, the thesis's
+        remedy for
         eq 3.7) before it is matched.
     progress : callable, optional
         Called with the number of scans done after each one (for a progress bar).

@@ -17,8 +17,8 @@ import math
 
 import numpy as np
 
-from .frames import nav_from_body_dcm, wrap_angle
-from .scan import Scan
+from ..frames import nav_from_body_dcm, wrap_angle
+from ..scan import Scan
 
 __all__ = ["level_scan", "tilted_range"]
 

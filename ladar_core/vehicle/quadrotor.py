@@ -16,11 +16,12 @@ simulator is not published, so this module stands in for it:
 * :func:`state_derivative` — the closed-loop rigid-body dynamics, vectorised over a batch of
   states; :func:`simulate_flight` integrates them with fixed-step RK4 (500 Hz by default),
   replaying a :class:`CommandSeries` open loop, and records the states at ``output_rate``
-  (100 Hz by default) as a :class:`Flight` holding a :class:`~ladar_core.trajectory.Trajectory3D`.
+  (100 Hz by default) as a :class:`Flight` holding a
+  :class:`~ladar_core.sim.trajectory.Trajectory3D`.
 * :func:`reference_from_waypoints` and :func:`design_commands` — how the command files were
   made: an outer position loop flies a smooth reference path and records the commands it issued.
 * :func:`builtin_profile` — the thesis's Profiles 1-4 replayed from the command files in
-  ``data/profiles/`` (regenerate them with ``python -m ladar_core.quadrotor --write-profiles
+  ``data/profiles/`` (regenerate them with ``python -m ladar_core.vehicle.quadrotor --write-profiles
   data/profiles``; see the README there).
 
 The replay of the four profiles costs a process about 5 s of RK4 steps. It is kept in memory for
@@ -29,7 +30,7 @@ the process, and on disk when the environment variable ``LADAR_CACHE_DIR`` names
 recorded states go to ``$LADAR_CACHE_DIR/quadrotor/builtin-profiles-<key>.npz``, where the key
 is a SHA-256 of the four command files, the default :class:`QuadrotorParams` and
 :class:`AttitudeController`, the sources of this module, :mod:`ladar_core.frames` and
-:mod:`ladar_core.trajectory`, and the numpy version, so that a change to any of them replays the
+:mod:`ladar_core.sim.trajectory`, and the numpy version, so that a change to any of them replays the
 profiles again. A cache file that cannot be read, or holds anything but the states of that
 replay, is replayed and overwritten; the flights built from a cache file equal the replayed ones
 exactly. Without the variable nothing is written anywhere.
@@ -76,10 +77,10 @@ from typing import NamedTuple
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
-from .frames import check_attitudes, nav_from_body_dcm
-from .io.errors import FileFormatError, numbered_lines, open_text
-from .scene import Scene2D, builtin_scene
-from .trajectory import TimeSpan, Trajectory3D
+from ..frames import check_attitudes, nav_from_body_dcm
+from ..io.errors import FileFormatError, numbered_lines, open_text
+from ..sim.scene import Scene2D, builtin_scene
+from ..sim.trajectory import TimeSpan, Trajectory3D
 
 __all__ = [
     "COMMAND_COLUMNS",
@@ -121,7 +122,7 @@ COMMAND_COLUMNS = ("t", "roll_cmd", "pitch_cmd", "yaw_cmd", "thrust_cmd")
 
 PROFILE_NAMES = ("profile1", "profile2", "profile3", "profile4")
 
-PROFILES_DIR = Path(__file__).resolve().parent.parent / "data" / "profiles"
+PROFILES_DIR = Path(__file__).resolve().parent.parent.parent / "data" / "profiles"
 CACHE_ENV = "LADAR_CACHE_DIR"  # the environment variable naming the on-disk cache directory
 
 _TIME_TOLERANCE = 1e-9
@@ -1799,9 +1800,11 @@ def write_profiles(directory, flights: dict[str, Flight] | None = None) -> list[
     for name in PROFILE_NAMES:
         comments = (
             _PROFILE_NOTES[name],
-            "made by ladar_core.quadrotor.design_profiles with the default QuadrotorParams,",
+            "made by ladar_core.vehicle.quadrotor.design_profiles with the default "
+            "QuadrotorParams,",
             "AttitudeController and PositionController; replay with simulate_flight and the same",
-            "defaults. Regenerate: python -m ladar_core.quadrotor --write-profiles data/profiles",
+            "defaults. Regenerate: python -m ladar_core.vehicle.quadrotor --write-profiles "
+            "data/profiles",
         )
         paths.append(
             write_commands(directory / f"{name}.csv", flights[name].commands, comments=comments)
@@ -1815,7 +1818,7 @@ def _profile_paths() -> list[Path]:
         if not path.is_file():
             raise FileNotFoundError(
                 f"command file of {name!r} not found at {path}; regenerate it with "
-                "python -m ladar_core.quadrotor --write-profiles data/profiles"
+                "python -m ladar_core.vehicle.quadrotor --write-profiles data/profiles"
             )
     return paths
 
@@ -1827,7 +1830,8 @@ def _profiles_cache_file(directory, paths: list[Path]) -> Path:
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
     digest.update(f"{QuadrotorParams()!r}\0{AttitudeController()!r}\0{np.__version__}".encode())
     here = Path(__file__)
-    for module in (here, here.with_name("frames.py"), here.with_name("trajectory.py")):
+    package = here.resolve().parent.parent
+    for module in (here, package / "frames.py", package / "sim" / "trajectory.py"):
         digest.update(module.read_bytes())
     return Path(directory) / "quadrotor" / f"builtin-profiles-{digest.hexdigest()}.npz"
 
@@ -1933,9 +1937,10 @@ def builtin_profile(name: str) -> Flight:
 
 
 def main(argv=None) -> int:
-    """``python -m ladar_core.quadrotor --write-profiles DIR``: design and write Profiles 1-4."""
+    """``python -m ladar_core.vehicle.quadrotor --write-profiles DIR``: design and write Profiles
+    1-4."""
     parser = argparse.ArgumentParser(
-        prog="python -m ladar_core.quadrotor", description=main.__doc__
+        prog="python -m ladar_core.vehicle.quadrotor", description=main.__doc__
     )
     parser.add_argument("--write-profiles", metavar="DIR", required=True, type=Path)
     args = parser.parse_args(argv)

@@ -19,7 +19,8 @@ odometry puts it. :func:`close_loops` corrects a finished odometry run (offline)
 4. *Consistency.* A hypothesis is kept when another one between nearby nodes agrees with it
    through the odometry (single wrong matches seldom agree with a neighbour's).
 5. *Pose graph.* Odometry steps and kept loops become edges of a pose graph
-   (:mod:`ladar_core.posegraph`). A step keeps only ``weak_step_share`` of its information
+   (:mod:`ladar_core.navigation.posegraph`). A step keeps only ``weak_step_share`` of its
+   information
    along an axis its matches flagged degenerate, and along every axis when one of them was
    unusable: where the odometry itself was unsure, the loops may move it most. Loops are
    robust edges, and the graph is solved with a
@@ -45,13 +46,13 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from .deskew import deskew
-from .frames import compose, inverse, relative, wrap_angle
-from .matchers import make_matcher
-from .matchers.base import Matcher, MotionPrior
+from ..frames import compose, inverse, relative, wrap_angle
+from ..matchers import make_matcher
+from ..matchers.base import Matcher, MotionPrior
+from ..prep.deskew import deskew
+from ..scan import Scan
 from .odometry import OdometryResult
 from .posegraph import GraphSolution, diagonal_information, optimize_pose_graph
-from .scan import Scan
 
 __all__ = ["LoopClosureConfig", "LoopClosureResult", "close_loops", "range_descriptor"]
 
@@ -432,7 +433,7 @@ def close_loops(
     scans : sequence of Scan
         The sequence the odometry ran on (``odometry.indices`` point into it).
     odometry : OdometryResult
-        From :func:`ladar_core.odometry.run_odometry`.
+        From :func:`ladar_core.navigation.odometry.run_odometry`.
     config : LoopClosureConfig, optional
     matcher : Matcher, optional
         Matches loop candidates; by default the histogram matcher with the whole circle as

@@ -14,8 +14,8 @@ import math
 
 import numpy as np
 
-from .frames import compose, inverse, wrap_angle
-from .scan import Scan
+from ..frames import compose, inverse, wrap_angle
+from ..scan import Scan
 
 __all__ = ["deskew", "pose_after"]
 

@@ -4,7 +4,8 @@ A :class:`Trial` is one simulated run and its odometry: a scene, a trajectory, a
 range noise, 2D or 3D simulation, the update rate, the matcher and its filter setting, the
 odometry settings, and the seed of every random draw. :func:`run_trial` returns one row per
 estimated scan with the errors in x, y and heading (the thesis's chapter 4 quantities, anchored at
-the first pose, from :func:`ladar_core.metrics.run_errors`). :func:`sweep` runs many trials per
+the first pose, from :func:`ladar_core.evaluation.metrics.run_errors`). :func:`sweep` runs many
+trials per
 setting (the thesis: 25) on any :class:`concurrent.futures.Executor`, seeded from one root seed,
 with a progress bar and an on-disk cache; :func:`summarize` and :func:`final_errors` give the mean
 and σ over trials along the run and at its end, :func:`heading_failures` the trials whose heading
@@ -20,10 +21,10 @@ thesis                      ``Trial`` fields
 ==========================  ============================================================
 Profile 1 … 4               ``trajectory="profile1"`` … ``"profile4"``
 extended run P1+P3+P1+P3    ``trajectory="profile1+profile3+profile1+profile3"`` (236 s:
-                            20 s transits, see :func:`ladar_core.trajectory.concatenate`)
+                            20 s transits, see :func:`ladar_core.sim.trajectory.concatenate`)
 noise 0, 2, 3.8, 4 cm       ``noise=0.0, 0.02, 0.038, 0.04`` (metres, 1σ)
 update rate 10, 5, 1 Hz     ``rate=10, 5, 1`` (scans chosen from the 10 Hz scanner by
-                            :func:`ladar_core.odometry.select_scans`)
+                            :func:`ladar_core.navigation.odometry.select_scans`)
 filter setting 0–20         ``filter_setting=…``
 2D / 3D                     ``mode="2d"`` (the level flight, x, y and yaw) / ``mode="3d"``
                             (the quadrotor's attitude tilts the scan; scene extruded 3 m)
@@ -97,19 +98,19 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import __version__
-from .filters import check_filter_setting
-from .frames import compose, wrap_angle
-from .matchers import MATCHERS, make_matcher
+from .. import __version__
+from ..frames import compose, wrap_angle
+from ..matchers import MATCHERS, make_matcher
+from ..navigation.odometry import OdometryConfig, run_odometry
+from ..prep.filters import check_filter_setting
+from ..sim.scene import BUILTIN_SCENES, Scene2D, builtin_scene
+from ..sim.scene3d import Scene3D, builtin_scene_3d, extrude
+from ..sim.sensors import SensorModel, get_sensor
+from ..sim.simulate import simulate_run, simulate_run_3d
+from ..sim.trajectory import BUILTIN_TRAJECTORIES, Trajectory2D, Trajectory3D, builtin_trajectory
+from ..sim.trajectory import concatenate as concatenate_trajectories
+from ..vehicle.quadrotor import PROFILE_NAMES, PROFILES_DIR, Flight, builtin_profile
 from .metrics import run_errors
-from .odometry import OdometryConfig, run_odometry
-from .quadrotor import PROFILE_NAMES, PROFILES_DIR, Flight, builtin_profile
-from .scene import BUILTIN_SCENES, Scene2D, builtin_scene
-from .scene3d import Scene3D, builtin_scene_3d, extrude
-from .sensors import SensorModel, get_sensor
-from .simulate import simulate_run, simulate_run_3d
-from .trajectory import BUILTIN_TRAJECTORIES, Trajectory2D, Trajectory3D, builtin_trajectory
-from .trajectory import concatenate as concatenate_trajectories
 
 __all__ = [
     "DEFAULT_CACHE_DIR",
@@ -140,7 +141,7 @@ ERROR_COLUMNS = ("ex", "ey", "epos", "eheading")
 _TRANSIT_S = 20.0
 _FILTERED_MATCHERS = ("thesis", "histogram")  # the matchers with the moving-average filter
 _HASH_EXCLUDED = ("label", "replicate")  # columns only: they do not change the numbers
-_PACKAGE_DIR = Path(__file__).resolve().parent
+_PACKAGE_DIR = Path(__file__).resolve().parent.parent
 
 
 def _trajectory_parts(name: str) -> list[str]:
@@ -159,15 +160,15 @@ class Trial:
     trajectory : str or Trajectory2D or Trajectory3D or Flight
         A quadrotor profile (``profile1`` … ``profile4``), a built-in 2D trajectory
         (``ant-loop``, …), several of them joined by ``+`` (flown one after the other with 20 s
-        transits where they do not join, :func:`ladar_core.trajectory.concatenate`), or a
+        transits where they do not join, :func:`ladar_core.sim.trajectory.concatenate`), or a
         trajectory object. 3D mode needs 3D trajectories (the profiles).
     sensor : str or SensorModel
         Default the thesis's LD-OEM 1000 (10 Hz, 0.5 deg).
     noise : float
         Range noise 1σ, metres.
     mode : {"2d", "3d"}
-        ``2d``: :func:`~ladar_core.simulate.simulate_run` on the trajectory's x, y and yaw;
-        ``3d``: :func:`~ladar_core.simulate.simulate_run_3d` with its attitude.
+        ``2d``: :func:`~ladar_core.sim.simulate.simulate_run` on the trajectory's x, y and yaw;
+        ``3d``: :func:`~ladar_core.sim.simulate.simulate_run_3d` with its attitude.
     rate : float, optional
         Update rate of the odometry, Hz (scans chosen by time stamp from the scanner's); default
         the scanner's rate.

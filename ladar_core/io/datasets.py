@@ -110,7 +110,7 @@ class DataIntegrityError(ValueError):
 
 
 def _project_root() -> Path:
-    return Path(__file__).resolve().parent.parent
+    return Path(__file__).resolve().parent.parent.parent
 
 
 def _cache_dir() -> Path:

@@ -22,7 +22,7 @@ import numpy as np
 import scipy.sparse as sparse
 import scipy.sparse.linalg as sparse_linalg
 
-from .frames import check_poses, relative, wrap_angle
+from ..frames import check_poses, relative, wrap_angle
 
 __all__ = ["GraphSolution", "diagonal_information", "optimize_pose_graph"]
 

@@ -17,10 +17,10 @@ import os
 
 import numpy as np
 
-from .frames import check_poses, compose, relative, wrap_angle
-from .io.carmen import SkippedLine
-from .io.errors import FileFormatError, numbered_lines, open_text
-from .posegraph import diagonal_information, optimize_pose_graph
+from ..frames import check_poses, compose, relative, wrap_angle
+from ..io.carmen import SkippedLine
+from ..io.errors import FileFormatError, numbered_lines, open_text
+from ..navigation.posegraph import diagonal_information, optimize_pose_graph
 
 __all__ = [
     "RelationErrors",
@@ -342,7 +342,8 @@ def relation_trajectory(
     The relations are relative motions only; this glues them into poses. The estimate's own
     steps form a weak chain (standard deviation 1 cm plus 5 % of each step, 0.5° plus 5 % of
     each turn), every relation whose two stamps are in ``times`` is a strong edge, and the
-    pose graph of both is solved (:func:`ladar_core.posegraph.optimize_pose_graph`). Where
+    pose graph of both is solved (:func:`ladar_core.navigation.posegraph.optimize_pose_graph`).
+    Where
     relations join the scans, the result follows them; between them, the estimate's local
     shape fills in. On the Intel and ACES logs it agrees with every relation to 8 and 9 mm on
     average (the relations' own disagreement, :func:`relation_closures`, is of that order), so
@@ -492,7 +493,7 @@ def run_errors(times, poses, truth_times, truth_poses, *, rpe_span: float = 1.0)
         reaches outside the truth (saying both spans and how many estimate stamps have no
         truth).
     """
-    from .trajectory import _TIME_TOLERANCE, Trajectory2D
+    from ..sim.trajectory import _TIME_TOLERANCE, Trajectory2D
 
     estimate = Trajectory2D(*_distinct_rows(times, poses, "the estimate"), name="estimate")
     truth = Trajectory2D(*_distinct_rows(truth_times, truth_poses, "the truth"), name="truth")

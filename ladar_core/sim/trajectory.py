@@ -31,7 +31,7 @@ import math
 
 import numpy as np
 
-from .frames import check_attitudes, check_poses, wrap_angle
+from ..frames import check_attitudes, check_poses, wrap_angle
 
 __all__ = [
     "BUILTIN_TRAJECTORIES",

@@ -8,7 +8,8 @@ fall below the minimum range report "no return" (``inf``), and random dropouts, 
 also report "no return".
 
 :func:`simulate_run_3d` does the same for a flying vehicle in a
-:class:`~ladar_core.scene3d.Scene3D`: each beam leaves the scanner in the body x-y plane tilted by
+:class:`~ladar_core.sim.scene3d.Scene3D`: each beam leaves the scanner in the body x-y plane tilted
+by
 the vehicle's roll and pitch at that beam's time (eqs 3.4 and 3.5), so that the same wall looks
 farther (eq 3.7) and steep beams reach the floor or the ceiling.
 """
@@ -20,10 +21,10 @@ import math
 
 import numpy as np
 
-from .frames import check_poses, nav_from_body_dcm
+from ..frames import check_poses, nav_from_body_dcm
+from ..scan import Scan, ScanSequence
 from .raycast import cast_rays
 from .raycast3d import _directions_from_dcm, cast_rays_3d
-from .scan import Scan, ScanSequence
 from .scene import Scene2D
 from .scene3d import Scene3D
 from .sensors import SensorModel

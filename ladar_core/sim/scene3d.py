@@ -14,7 +14,7 @@ measurement intersection"; "a floor and ceiling were placed as a flat plane 3 me
 * vertical cylinders ``(cx, cy, radius)`` from the 2D circles, from the floor to the ceiling.
 
 Planes need not be vertical: a scene file may hold any bounded plane (a ramp, a sloping roof).
-:func:`extrude` turns a :class:`~ladar_core.scene.Scene2D` into a 3D scene and
+:func:`extrude` turns a :class:`~ladar_core.sim.scene.Scene2D` into a 3D scene and
 :func:`builtin_scene_3d` does so for the built-in layouts. Scenes serialise to a versioned JSON
 document (schema ``ladar-scene-3d``, see :meth:`Scene3D.to_dict`), read and written by
 :func:`ladar_core.io.read_scene` and :func:`ladar_core.io.write_scene`.

@@ -5,7 +5,7 @@ because it took over half a second per scan in MATLAB. The steps, as the thesis 
 how they are done here:
 
 1. The scan is cut where consecutive points jump apart (a range gap, an occlusion, a grazing
-   surface: :func:`~ladar_core.matchers.features.split_runs`).
+   surface: :func:`~ladar_core.prep.features.split_runs`).
 2. A **sliding window** of ``window`` points moves along each stretch; a total-least-squares line
    is fitted in every window at once. Every fit here, of a window, a segment or a line, comes
    from moments of the points (sums of ``1, x, y, x^2, x y, y^2``, and of the same weighted by
@@ -44,7 +44,7 @@ import math
 import numpy as np
 from scipy.special import chdtri, ndtri
 
-from .scan import Scan
+from ..scan import Scan
 
 __all__ = [
     "LineConfig",
@@ -766,7 +766,7 @@ def extract_lines(scan: Scan, config: LineConfig | None = None) -> LineSet:
     if m < max(cfg.window, cfg.min_segment_points):
         return LineSet.empty(points)
     # Imported here: the line matcher imports this module, and the matchers package it.
-    from .matchers.features import split_runs
+    from .features import split_runs
 
     angles = scan.angles[scan.valid]
     run = split_runs(points, angles, gap_factor=cfg.gap_factor, min_gap=cfg.min_gap)

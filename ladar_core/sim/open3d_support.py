@@ -8,8 +8,8 @@ importing Open3D, so the dynamic linker finds it without root or a system packag
 :func:`import_open3d`.
 
 :func:`scene_to_open3d` and :func:`cast_rays_open3d` put a
-:class:`~ladar_core.scene3d.Scene3D` into Open3D's ``RaycastingScene`` to cross-check and time
-:func:`ladar_core.raycast3d.cast_rays_3d` against it.
+:class:`~ladar_core.sim.scene3d.Scene3D` into Open3D's ``RaycastingScene`` to cross-check and time
+:func:`ladar_core.sim.raycast3d.cast_rays_3d` against it.
 """
 
 from __future__ import annotations
@@ -91,7 +91,7 @@ def import_open3d():
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class Open3DScene:
-    """A :class:`~ladar_core.scene3d.Scene3D` as an Open3D ``RaycastingScene``.
+    """A :class:`~ladar_core.sim.scene3d.Scene3D` as an Open3D ``RaycastingScene``.
 
     Attributes
     ----------
@@ -179,7 +179,7 @@ def scene_to_open3d(scene, *, origin=None, cylinder_segments: int = 256) -> Open
     Every bounded plane becomes the triangles of its polygon (two for a wall, the floor or the
     ceiling: the rectangle where the plane crosses its box); vertical cylinders become
     inscribed prisms of ``cylinder_segments`` facets. Planes are exact, cylinders are not:
-    cross-check :func:`ladar_core.raycast3d.cast_rays_3d` against Open3D on scenes of walls,
+    cross-check :func:`ladar_core.sim.raycast3d.cast_rays_3d` against Open3D on scenes of walls,
     floor and ceiling only (:attr:`Open3DScene.exact`).
 
     Open3D casts in float32 (Embree). Its vertices are stored relative to ``origin`` so that
@@ -253,7 +253,7 @@ def open3d_rays(o3d_scene: Open3DScene, origins, directions) -> np.ndarray:
 def float32_rays(o3d_scene: Open3DScene, origins, directions):
     """The float64 rays that Open3D actually casts once it has rounded them to float32.
 
-    Casting these with :func:`ladar_core.raycast3d.cast_rays_3d` compares the two ray casters
+    Casting these with :func:`ladar_core.sim.raycast3d.cast_rays_3d` compares the two ray casters
     on identical inputs, leaving out the rounding of the rays themselves (which, at grazing
     incidence, moves a hit by far more than the casters' own arithmetic does).
 
@@ -272,7 +272,7 @@ def cast_rays_open3d(
     o3d_scene: Open3DScene, origins, directions, max_range: float = math.inf, *, nthreads: int = 0
 ) -> np.ndarray:
     """Ranges along rays by Open3D's ray caster (float32), for comparison with
-    :func:`ladar_core.raycast3d.cast_rays_3d`.
+    :func:`ladar_core.sim.raycast3d.cast_rays_3d`.
 
     Parameters
     ----------

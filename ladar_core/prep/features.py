@@ -15,8 +15,8 @@ import math
 
 import numpy as np
 
+from .. import kernels
 from ..scan import Scan, beam_directions
-from . import kernels
 
 __all__ = ["LocalGeometry", "local_geometry", "split_runs"]
 

@@ -25,9 +25,11 @@ import math
 
 import numpy as np
 
+from ..frames import TWO_PI
+
 __all__ = ["SENSORS", "SensorModel", "get_sensor"]
 
-FULL_TURN = 2.0 * math.pi
+FULL_TURN = TWO_PI
 
 
 @dataclasses.dataclass(frozen=True)

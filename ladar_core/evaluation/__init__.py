@@ -1,0 +1,1 @@
+"""Evaluation: metrics, Monte Carlo experiments, results, time stamps, noise statistics."""

@@ -1,0 +1,1 @@
+"""Navigation: laser odometry, loop closure, the pose graph."""

@@ -1,0 +1,1 @@
+"""Scan preparation: smoothing filters, levelling, deskewing, features, line extraction."""

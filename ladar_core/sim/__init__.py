@@ -1,0 +1,1 @@
+"""Simulation: scenes (2D and 3D), sensor models, ray casting, trajectories, the simulator."""
