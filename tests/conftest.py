@@ -76,3 +76,41 @@ def executed(tmp_path_factory):
 
     run.results_dir = out / "results"
     return run
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    """The fuzzing's counts (tests/test_fuzz.py): examples run and their outcomes by kind, per
+    test and in all, with the commonest error messages; printed only when the module ran."""
+    import sys
+
+    module = next(
+        (
+            m
+            for name, m in list(sys.modules.items())
+            if name.rsplit(".", 1)[-1] == "test_fuzz" and hasattr(m, "FUZZ_OUTCOMES")
+        ),
+        None,
+    )
+    if module is None or not module.FUZZ_OUTCOMES:
+        return
+    outcomes, seconds, messages = module.FUZZ_OUTCOMES, module.FUZZ_SECONDS, module.FUZZ_MESSAGES
+    write = terminalreporter.write_line
+    terminalreporter.section("fuzzing: examples and outcomes (tests/test_fuzz.py)")
+    totals: dict[str, int] = {}
+    for test in sorted({t for t, _ in outcomes}):
+        kinds = {kind: n for (t, kind), n in outcomes.items() if t == test}
+        examples = kinds.pop("examples", 0)
+        for kind, n in kinds.items():
+            totals[kind] = totals.get(kind, 0) + n
+        listed = ", ".join(f"{kind}: {n}" for kind, n in sorted(kinds.items()))
+        write(f"{test}: {examples} examples in {seconds.get(test, 0.0):.1f} s ({listed})")
+    examples = sum(n for (_, kind), n in outcomes.items() if kind == "examples")
+    write(
+        f"all: {examples} examples in {sum(seconds.values()):.1f} s; "
+        + ", ".join(f"{kind}: {n}" for kind, n in sorted(totals.items()))
+    )
+    common = messages.most_common(12)
+    if common:
+        write("commonest errors (numbers as N, quoted tokens as '…'):")
+        for (test, text), n in common:
+            write(f"  {n:5d}  {test.removeprefix('test_fuzz_')}: {text}")
