@@ -56,6 +56,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ladar_core import cli
+from ladar_core.evaluation.metrics import read_relations
 from ladar_core.frames import relative
 from ladar_core.io import (
     FileFormatError,
@@ -67,10 +68,9 @@ from ladar_core.io import (
     write_trajectory_csv,
     write_tum,
 )
-from ladar_core.metrics import read_relations
-from ladar_core.scene import Scene2D, builtin_scene
-from ladar_core.scene3d import Scene3D, extrude
-from ladar_core.trajectory import Trajectory2D
+from ladar_core.sim.scene import Scene2D, builtin_scene
+from ladar_core.sim.scene3d import Scene3D, extrude
+from ladar_core.sim.trajectory import Trajectory2D
 
 FUZZ_OUTCOMES: Counter = Counter()
 """``(test, kind)`` -> count: ``"examples"`` run, and the outcomes by kind."""
