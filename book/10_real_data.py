@@ -61,8 +61,6 @@ import numpy as np
 import pandas as pd
 
 from ladar_core.evaluation.metrics import (
-    Relations,
-    read_relations,
     relation_closures,
     relation_errors,
     relation_trajectory,
@@ -71,6 +69,7 @@ from ladar_core.evaluation.results import reproduction_row, write_results
 from ladar_core.evaluation.timestamps import analyse_timestamps
 from ladar_core.frames import compose, relative
 from ladar_core.io import datasets, read_carmen
+from ladar_core.io.relations import Relations, read_relations
 from ladar_core.matchers import MATCHERS, make_matcher
 from ladar_core.navigation.loops import LoopClosureConfig, close_loops
 from ladar_core.navigation.odometry import OdometryConfig, run_odometry

@@ -79,9 +79,10 @@ from ladar_core.evaluation.experiments import (
     summarize,
     sweep,
 )
-from ladar_core.evaluation.metrics import read_relations, relation_errors
+from ladar_core.evaluation.metrics import relation_errors
 from ladar_core.evaluation.results import write_results
 from ladar_core.io import datasets, read_carmen
+from ladar_core.io.relations import read_relations
 from ladar_core.matchers import MATCHERS, make_matcher
 from ladar_core.navigation.odometry import OdometryConfig, run_odometry
 from ladar_core.plotting import use_book_style

@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
-from .evaluation.metrics import read_relations, relation_closures, relation_errors, run_errors
+from .evaluation.metrics import relation_closures, relation_errors, run_errors
 from .io import (
     FileFormatError,
     read_carmen,
@@ -42,6 +42,7 @@ from .io import (
     write_tum,
 )
 from .io.errors import check_outputs
+from .io.relations import read_relations
 from .io.rosbag import read_rosbag_scans
 from .io.tum import quaternions_from_euler
 from .matchers import MATCHERS, make_matcher

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ladar_core.evaluation.metrics import read_relations
 from ladar_core.io import datasets
+from ladar_core.io.relations import read_relations
 from ladar_core.matchers import MATCHERS
 
 QUICK_SCANS = 1200  # the chapter's default prefix in quick mode

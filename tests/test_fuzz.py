@@ -56,7 +56,6 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ladar_core import cli
-from ladar_core.evaluation.metrics import read_relations
 from ladar_core.frames import relative
 from ladar_core.io import (
     FileFormatError,
@@ -68,6 +67,7 @@ from ladar_core.io import (
     write_trajectory_csv,
     write_tum,
 )
+from ladar_core.io.relations import read_relations
 from ladar_core.sim.scene import Scene2D, builtin_scene
 from ladar_core.sim.scene3d import Scene3D, extrude
 from ladar_core.sim.trajectory import Trajectory2D

@@ -12,9 +12,10 @@ import sys
 import numpy as np
 import pytest
 
-from ladar_core.evaluation.metrics import Relations, relation_closures, relation_errors, run_errors
+from ladar_core.evaluation.metrics import relation_closures, relation_errors, run_errors
 from ladar_core.frames import relative
 from ladar_core.io import FileFormatError, read_scene, read_trajectory_csv, read_tum, write_tum
+from ladar_core.io.relations import Relations
 from ladar_core.io.rosbag import read_rosbag_scans, write_rosbag_scans
 from ladar_core.scan import Scan, ScanSequence
 from ladar_core.sim.scene import MAX_COORDINATE, Scene2D, builtin_scene

@@ -177,8 +177,9 @@ def test_the_whole_real_logs_reach_the_scan_matching_row_with_their_loops_closed
     request, log_name, full_limit
 ):
     """Kümmerle's "scan matching" row on all relations (issue 5), odometry alone far above it."""
-    from ladar_core.evaluation.metrics import read_relations, relation_errors
+    from ladar_core.evaluation.metrics import relation_errors
     from ladar_core.io import datasets
+    from ladar_core.io.relations import read_relations
     from ladar_core.matchers import make_matcher
     from ladar_core.navigation.odometry import run_odometry
 

@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 
 from ladar_core.evaluation.metrics import (
-    read_relations,
     relation_closures,
     relation_errors,
     relation_trajectory,
@@ -19,6 +18,7 @@ from ladar_core.evaluation.metrics import (
 )
 from ladar_core.frames import compose, relative
 from ladar_core.io import FileFormatError, write_tum
+from ladar_core.io.relations import read_relations
 
 
 def _write_relations(path, rows):
@@ -144,6 +144,31 @@ def test_bad_relation_rows(tmp_path, row, reason):
         read_relations(path)
     lenient = read_relations(path, strict=False)
     assert len(lenient) == 2 and [s.line for s in lenient.skipped] == [2]
+
+
+def test_the_relations_reader_lives_in_io_and_metrics_imports_no_io():
+    import ast
+    import inspect
+
+    import ladar_core.evaluation.metrics as metrics
+    import ladar_core.io as io
+
+    assert (
+        io.read_relations is read_relations and io.Relations.__module__ == "ladar_core.io.relations"
+    )
+    assert not hasattr(metrics, "read_relations") and not hasattr(metrics, "Relations")
+    tree = ast.parse(inspect.getsource(metrics))
+    imported = [
+        ("." * node.level) + (node.module or "")
+        for node in ast.walk(tree)
+        if isinstance(node, ast.ImportFrom)
+    ] + [
+        alias.name
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Import)
+        for alias in node.names
+    ]
+    assert not [name for name in imported if name in ("..io", "ladar_core.io") or ".io." in name]
 
 
 def test_run_errors_anchor_at_the_first_pose_and_measure_drift():

@@ -13,20 +13,15 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
 
 import numpy as np
 
 from ..frames import check_poses, compose, relative, wrap_angle
-from ..io.carmen import SkippedLine
-from ..io.errors import FileFormatError, numbered_lines, open_text
 from ..navigation.posegraph import diagonal_information, optimize_pose_graph
 
 __all__ = [
     "RelationErrors",
-    "Relations",
     "RunErrors",
-    "read_relations",
     "relation_closures",
     "relation_errors",
     "relation_trajectory",
@@ -34,82 +29,6 @@ __all__ = [
 ]
 
 _STAMP_DECIMALS = 6
-
-
-@dataclasses.dataclass(frozen=True, eq=False)
-class Relations:
-    """Reference relations between time-stamped poses.
-
-    Attributes
-    ----------
-    t1, t2 : numpy.ndarray, shape (R,)
-        Time stamps, seconds.
-    motion : numpy.ndarray, shape (R, 3)
-        True motion ``(dx, dy, dtheta)`` from the pose at ``t1`` to the pose at ``t2``, in the
-        frame at ``t1``.
-    skipped : tuple of SkippedLine
-        Rows that lenient reading skipped.
-    """
-
-    t1: np.ndarray
-    t2: np.ndarray
-    motion: np.ndarray
-    skipped: tuple = ()
-
-    def __len__(self) -> int:
-        return self.t1.size
-
-    @property
-    def span(self) -> np.ndarray:
-        """``|t2 - t1|``, seconds, shape (R,)."""
-        return np.abs(self.t2 - self.t1)
-
-
-def read_relations(path, *, strict: bool = True) -> Relations:
-    """Read a ``.relations`` file: ``t1 t2 dx dy dz roll pitch yaw`` per line.
-
-    Parameters
-    ----------
-    path : str or os.PathLike
-    strict : bool
-        Raise on a bad row (default); ``False`` skips and lists it.
-
-    Raises
-    ------
-    FileFormatError
-        Naming the file and line: not 8 numbers or non-finite values; or no relations. A
-        relation with ``t2`` before ``t1`` is kept: the Intel relations have six, between scans
-        whose stamps step backwards.
-    """
-    path = os.fspath(path)
-    rows, skipped = [], []
-    with open_text(path) as handle:
-        for number, text in numbered_lines(path, handle):
-            tokens = text.split()
-            if not tokens or tokens[0].startswith("#"):
-                continue
-            reason = None
-            values = None
-            if len(tokens) != 8:
-                reason = f"expected 8 fields, got {len(tokens)}"
-            else:
-                try:
-                    values = [float(t) for t in tokens]
-                except ValueError:
-                    reason = "non-numeric field"
-                else:
-                    if not all(math.isfinite(v) for v in values):
-                        reason = "non-finite field"
-            if reason is not None:
-                if strict:
-                    raise FileFormatError(path, number, reason)
-                skipped.append(SkippedLine(number, reason))
-                continue
-            rows.append(values)
-    if not rows:
-        raise FileFormatError(path, None, "no relations")
-    arr = np.array(rows)
-    return Relations(t1=arr[:, 0], t2=arr[:, 1], motion=arr[:, [2, 3, 7]], skipped=tuple(skipped))
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -220,7 +139,7 @@ def _stamp_index(times: np.ndarray) -> dict:
     return index
 
 
-def _relation_indices(times: np.ndarray, relations: Relations) -> tuple[np.ndarray, np.ndarray]:
+def _relation_indices(times: np.ndarray, relations) -> tuple[np.ndarray, np.ndarray]:
     """The positions in ``times`` of each relation's two stamps (-1 where a stamp is not there),
     two integer arrays of shape (len(relations),)."""
     index = _stamp_index(times)
@@ -232,7 +151,7 @@ def _relation_indices(times: np.ndarray, relations: Relations) -> tuple[np.ndarr
     return positions(relations.t1), positions(relations.t2)
 
 
-def relation_errors(times, poses, relations: Relations) -> RelationErrors:
+def relation_errors(times, poses, relations) -> RelationErrors:
     """The relation metric of an estimated trajectory.
 
     Parameters
@@ -243,7 +162,7 @@ def relation_errors(times, poses, relations: Relations) -> RelationErrors:
         another's stamp and pose counts once.
     poses : array_like, shape (N, 3)
         Estimated poses ``(x, y, theta)``.
-    relations : Relations
+    relations : ladar_core.io.relations.Relations
 
     Returns
     -------
@@ -275,7 +194,7 @@ def relation_errors(times, poses, relations: Relations) -> RelationErrors:
     )
 
 
-def relation_closures(relations: Relations) -> RelationErrors:
+def relation_closures(relations) -> RelationErrors:
     """How well the reference relations agree with each other: every triangle of relations.
 
     Where the relations hold ``a -> b``, ``b -> c`` and ``a -> c`` (by time stamp), the chain
@@ -286,7 +205,7 @@ def relation_closures(relations: Relations) -> RelationErrors:
 
     Parameters
     ----------
-    relations : Relations
+    relations : ladar_core.io.relations.Relations
         Repeated relations (the same two stamps) count once, the first.
 
     Returns
@@ -332,7 +251,7 @@ def relation_closures(relations: Relations) -> RelationErrors:
 def relation_trajectory(
     times,
     poses,
-    relations: Relations,
+    relations,
     *,
     relation_sigma: float = 0.01,
     relation_sigma_rotation_deg: float = 0.2,
@@ -356,7 +275,7 @@ def relation_trajectory(
         :func:`relation_errors`.
     poses : array_like, shape (N, 3)
         The estimate, in time order, that fills in between relations.
-    relations : Relations
+    relations : ladar_core.io.relations.Relations
     relation_sigma, relation_sigma_rotation_deg : float
         Standard deviation given to each relation (metres, degrees).
 

@@ -1,5 +1,5 @@
 """Reading and writing files: CARMEN laser logs, ROS bags of LaserScan, TUM trajectories,
-trajectory CSV, scene JSON.
+trajectory CSV, scene JSON, reference relations.
 
 Every reader raises :class:`FileFormatError` naming the file and line on malformed input;
 the CARMEN reader can instead skip bad lines and count them (``strict=False``).
@@ -7,6 +7,7 @@ the CARMEN reader can instead skip bad lines and count them (``strict=False``).
 
 from .carmen import LaserLog, SkippedLine, read_carmen, write_carmen
 from .errors import FileFormatError
+from .relations import Relations, read_relations
 from .rosbag import read_rosbag_scans, write_rosbag_scans
 from .scene_json import read_scene, write_scene
 from .trajectory_csv import read_trajectory_csv, write_trajectory_csv
@@ -15,9 +16,11 @@ from .tum import TumTrajectory, read_tum, write_tum
 __all__ = [
     "FileFormatError",
     "LaserLog",
+    "Relations",
     "SkippedLine",
     "TumTrajectory",
     "read_carmen",
+    "read_relations",
     "read_rosbag_scans",
     "read_scene",
     "read_trajectory_csv",
