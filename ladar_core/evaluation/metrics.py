@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Protocol
 
 import numpy as np
 
@@ -21,6 +22,7 @@ from ..navigation.posegraph import diagonal_information, optimize_pose_graph
 
 __all__ = [
     "RelationErrors",
+    "RelationSet",
     "RunErrors",
     "relation_closures",
     "relation_errors",
@@ -29,6 +31,30 @@ __all__ = [
 ]
 
 _STAMP_DECIMALS = 6
+
+
+class RelationSet(Protocol):
+    """What the relation metric reads of reference relations: the
+    :class:`~ladar_core.io.relations.Relations` that :func:`ladar_core.io.read_relations` returns
+    (this module reads no files).
+
+    Attributes
+    ----------
+    t1, t2 : numpy.ndarray, shape (R,)
+        Time stamps, seconds.
+    motion : numpy.ndarray, shape (R, 3)
+        True motion ``(dx, dy, dtheta)`` from the pose at ``t1`` to the pose at ``t2`` (metres,
+        radians), in the frame at ``t1``.
+    span : numpy.ndarray, shape (R,)
+        ``|t2 - t1|``, seconds.
+    """
+
+    t1: np.ndarray
+    t2: np.ndarray
+    motion: np.ndarray
+
+    @property
+    def span(self) -> np.ndarray: ...
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -139,7 +165,7 @@ def _stamp_index(times: np.ndarray) -> dict:
     return index
 
 
-def _relation_indices(times: np.ndarray, relations) -> tuple[np.ndarray, np.ndarray]:
+def _relation_indices(times: np.ndarray, relations: RelationSet) -> tuple[np.ndarray, np.ndarray]:
     """The positions in ``times`` of each relation's two stamps (-1 where a stamp is not there),
     two integer arrays of shape (len(relations),)."""
     index = _stamp_index(times)
@@ -151,7 +177,7 @@ def _relation_indices(times: np.ndarray, relations) -> tuple[np.ndarray, np.ndar
     return positions(relations.t1), positions(relations.t2)
 
 
-def relation_errors(times, poses, relations) -> RelationErrors:
+def relation_errors(times, poses, relations: RelationSet) -> RelationErrors:
     """The relation metric of an estimated trajectory.
 
     Parameters
@@ -194,7 +220,7 @@ def relation_errors(times, poses, relations) -> RelationErrors:
     )
 
 
-def relation_closures(relations) -> RelationErrors:
+def relation_closures(relations: RelationSet) -> RelationErrors:
     """How well the reference relations agree with each other: every triangle of relations.
 
     Where the relations hold ``a -> b``, ``b -> c`` and ``a -> c`` (by time stamp), the chain
@@ -251,7 +277,7 @@ def relation_closures(relations) -> RelationErrors:
 def relation_trajectory(
     times,
     poses,
-    relations,
+    relations: RelationSet,
     *,
     relation_sigma: float = 0.01,
     relation_sigma_rotation_deg: float = 0.2,
