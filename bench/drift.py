@@ -34,7 +34,7 @@ CONFIGS = {
     "thesis (filter 10)": (
         "thesis",
         {"filter_setting": 10},
-        OdometryConfig(keyframes=False, predict=False, deskew_passes=0),
+        OdometryConfig.for_matcher("thesis"),
     ),
 }
 

@@ -89,7 +89,7 @@ ld_oem = get_sensor("ld-oem-1000")
 NOISE = 0.02
 LANE_X = 22.2  # 1.2 m from the hallway's west wall (x = 21), 1.8 m from its east wall
 WALK_END_Y = -8.0 if QUICK else -23.0  # 20 m or 35 m down the hallway from the door's centre
-THESIS_ODOMETRY = OdometryConfig(keyframes=False, predict=False, deskew_passes=0)
+THESIS_ODOMETRY = OdometryConfig.for_matcher("thesis")
 JUMP = 0.3  # m: a step along the path this far from the true 0.10 m (either way) is a jump
 HALLWAY_Y = 11.0  # m: south of this the walk is round the turn and in the hallway (the plain
 #                   hallway scene lies wholly south of it)

@@ -86,11 +86,11 @@ CONFIGS = {
     "thesis": (
         "thesis-exact, filter 15",
         {"filter_setting": 15},
-        OdometryConfig(keyframes=False, predict=False, deskew_passes=0),
+        OdometryConfig.for_matcher("thesis"),
     ),
-    "histogram": ("improved histogram (default)", {}, OdometryConfig()),
-    "icp": ("ICP point-to-plane (Open3D)", {}, OdometryConfig()),
-    "lines": ("line features", {}, OdometryConfig()),
+    "histogram": ("improved histogram (default)", {}, OdometryConfig.for_matcher("histogram")),
+    "icp": ("ICP point-to-plane (Open3D)", {}, OdometryConfig.for_matcher("icp")),
+    "lines": ("line features", {}, OdometryConfig.for_matcher("lines")),
 }
 CONFIGS = {key: value for key, value in CONFIGS.items() if key in MATCHERS}
 # Kümmerle et al. (2009), "scan matching" row, translational error (m): mean, sigma.

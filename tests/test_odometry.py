@@ -344,3 +344,26 @@ def test_half_circle_scans_revisit_only_when_asked():
 def test_config_rejects_bad_revisit_settings(settings):
     with pytest.raises(ValueError, match="revisit"):
         OdometryConfig(**settings)
+
+
+def test_for_matcher_gives_the_thesis_its_odometry_and_the_others_the_defaults():
+    from ladar_core.matchers import MATCHERS
+    from ladar_core.navigation.odometry import THESIS_SETTINGS
+
+    thesis = OdometryConfig.for_matcher("thesis")
+    assert thesis == OdometryConfig(keyframes=False, predict=False, deskew_passes=0)
+    assert dict(THESIS_SETTINGS) == {"keyframes": False, "predict": False, "deskew_passes": 0}
+    assert OdometryConfig.for_matcher(" Thesis ", rate=5.0) == dataclasses.replace(thesis, rate=5.0)
+    for name in MATCHERS:
+        if name != "thesis":
+            assert OdometryConfig.for_matcher(name) == OdometryConfig(), name
+    # Overrides win over the thesis's settings.
+    assert OdometryConfig.for_matcher("thesis", keyframes=True).keyframes
+    assert OdometryConfig.for_matcher("histogram", revisit="never").revisit == "never"
+
+
+def test_for_matcher_refuses_an_unknown_matcher_or_setting():
+    with pytest.raises(KeyError, match="known matchers"):
+        OdometryConfig.for_matcher("magic")
+    with pytest.raises(ValueError, match="no setting 'keyframe'"):
+        OdometryConfig.for_matcher("thesis", keyframe=False)

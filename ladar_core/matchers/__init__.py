@@ -1,4 +1,5 @@
-"""Scan matchers behind one interface (:class:`~ladar_core.matchers.base.Matcher`).
+"""Scan matchers behind one interface (:class:`~ladar_core.matchers.base.Matcher`), by name
+in :data:`~ladar_core.matchers.registry.REGISTRY` (:mod:`.registry`):
 
 =============  ==================================================================
 name           matcher
@@ -14,46 +15,22 @@ name           matcher
 from .base import Matcher, MatchResult, MotionPrior
 from .histogram import HistogramConfig, HistogramMatcher
 from .lines import LineMatcher, LineMatcherConfig
+from .registry import MATCHERS, REGISTRY, MatcherSpec, get_matcher_spec, make_matcher
 from .thesis import ThesisConfig, ThesisHistogramMatcher
 
 __all__ = [
     "MATCHERS",
+    "REGISTRY",
     "HistogramConfig",
     "HistogramMatcher",
     "LineMatcher",
     "LineMatcherConfig",
     "MatchResult",
     "Matcher",
+    "MatcherSpec",
     "MotionPrior",
     "ThesisConfig",
     "ThesisHistogramMatcher",
+    "get_matcher_spec",
     "make_matcher",
 ]
-
-MATCHERS = ("thesis", "histogram", "icp", "icp-point", "lines")
-
-
-def make_matcher(name: str, **settings) -> Matcher:
-    """A matcher by name (see the table above), with settings of its config class.
-
-    Raises
-    ------
-    KeyError
-        Naming the known matchers when ``name`` is not one of them.
-    ValueError
-        Naming the matcher's settings when one of ``settings`` is not among them (the ICP
-        matchers take no ``filter_setting``, for instance), or when a value is out of range.
-    """
-    key = name.strip().lower()
-    if key == "thesis":
-        return ThesisHistogramMatcher(**settings)
-    if key == "histogram":
-        return HistogramMatcher(**settings)
-    if key == "lines":
-        return LineMatcher(**settings)
-    if key in ("icp", "icp-point"):
-        from .icp import IcpMatcher
-
-        method = "point_to_plane" if key == "icp" else "point_to_point"
-        return IcpMatcher(method=method, **settings)
-    raise KeyError(f"unknown matcher {name!r}; known matchers: {', '.join(MATCHERS)}")

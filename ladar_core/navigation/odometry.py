@@ -34,19 +34,33 @@ import dataclasses
 import math
 import numbers
 import re
+import types
 from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
 from ..frames import compose, relative, wrap_angle
 from ..matchers.base import Matcher, MatchResult, MotionPrior
+from ..matchers.registry import get_matcher_spec
 from ..prep.deskew import deskew
 from ..prep.levelling import level_scan
 from ..scan import Scan
 
-__all__ = ["REVISIT_MODES", "OdometryConfig", "OdometryResult", "run_odometry", "select_scans"]
+__all__ = [
+    "REVISIT_MODES",
+    "THESIS_SETTINGS",
+    "OdometryConfig",
+    "OdometryResult",
+    "run_odometry",
+    "select_scans",
+]
 
 REVISIT_MODES = ("full-turn", "always", "never")
+
+THESIS_SETTINGS = types.MappingProxyType({"keyframes": False, "predict": False, "deskew_passes": 0})
+"""The thesis's odometry (:meth:`OdometryConfig.for_matcher` ``("thesis")``): each scan matched
+against the one before it, the search centred on zero motion, no in-scan motion compensation."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -137,6 +151,27 @@ class OdometryConfig:
     prediction_sigma_rotation_deg: float = 5.0
     rotation_window_deg: float | None = None
     deskew_passes: int = 2
+
+    @classmethod
+    def for_matcher(cls, name: str, **overrides: Any) -> OdometryConfig:
+        """The odometry a matcher runs with: :data:`THESIS_SETTINGS` for ``thesis`` (the thesis's
+        odometry), the defaults for the others; then ``overrides`` (fields, e.g. ``rate=5``).
+
+        The one place that says how each matcher's odometry is set up: the ``ladar odometry``
+        command, :class:`ladar_core.evaluation.experiments.Trial` and the book use it.
+
+        Raises
+        ------
+        KeyError
+            Naming the known matchers when ``name`` is not one of them.
+        ValueError
+            On an override that is not a field, or a value out of range.
+        """
+        base = THESIS_SETTINGS if get_matcher_spec(name).name == "thesis" else {}
+        unknown = sorted(set(overrides) - {f.name for f in dataclasses.fields(cls)})
+        if unknown:
+            raise ValueError(f"OdometryConfig has no setting {', '.join(map(repr, unknown))}")
+        return cls(**{**base, **overrides})
 
     def __post_init__(self):
         if self.stride is not None and self.rate is not None:
@@ -295,7 +330,7 @@ def run_odometry(
     matcher: Matcher,
     config: OdometryConfig | None = None,
     *,
-    ins=None,
+    ins: Any = None,
     progress: Callable[[int], None] | None = None,
 ) -> OdometryResult:
     """Estimate poses along a sequence of scans.
