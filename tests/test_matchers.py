@@ -389,7 +389,7 @@ def test_a_reference_reused_as_keyframe_gives_the_match_from_scratch():
 
 
 def test_the_closed_form_3x3_solve_inverse_and_2x2_eigen_agree_with_lapack():
-    from ladar_core.kernels import _solve_damped, eigh_2x2, information_summary
+    from ladar_core.kernels.refinement import _solve_damped, eigh_2x2, information_summary
 
     rng = np.random.default_rng(12)
     damping = np.diag([1.0, 1.0, 0.0])
@@ -431,7 +431,7 @@ def test_refinement_reports_normal_equations_without_a_rotation_as_singular():
     bearings = np.radians(np.arange(-180.0, 180.0, 30.0))
     normals = np.c_[np.cos(bearings), np.sin(bearings)]
     points = 2.0 * normals
-    status, _, pose, history, *_ = kernels.point_to_line_refinement(
+    refined = kernels.point_to_line_refinement(
         points,
         normals,
         np.ones(len(points)),
@@ -447,9 +447,74 @@ def test_refinement_reports_normal_equations_without_a_rotation_as_singular():
         0.9,
         0.5,
     )
-    assert status == kernels.REFINE_SINGULAR
-    np.testing.assert_array_equal(pose, [0.01, 0.0, 0.0])  # left where it started
-    assert history.shape == (0, 3)
+    assert refined.status == kernels.REFINE_SINGULAR
+    np.testing.assert_array_equal(refined.pose, [0.01, 0.0, 0.0])  # left where it started
+    assert refined.history.shape == (0, 3)
+
+
+def test_refinement_result_is_named_and_its_fields_mean_what_they_say():
+    from ladar_core import kernels
+
+    # A square room 8 m across seen from inside: the current scan is the reference moved by a
+    # known pose; the refinement from a seed a little off finds it, and the named fields agree.
+    side = np.linspace(-4.0, 4.0, 161)[1:-1]
+    walls = [(np.c_[side, np.full_like(side, y)], (0.0, -np.sign(y))) for y in (-4.0, 4.0)]
+    walls += [(np.c_[np.full_like(side, x), side], (-np.sign(x), 0.0)) for x in (-4.0, 4.0)]
+    target = np.concatenate([w for w, _ in walls])
+    target_normal = np.concatenate([np.tile(n, (len(w), 1)) for w, n in walls])
+    order = np.argsort(np.arctan2(target[:, 1], target[:, 0]))  # beam order
+    target, target_normal = target[order], target_normal[order]
+    truth = np.array([0.12, -0.05, 0.02])
+    c, s = np.cos(truth[2]), np.sin(truth[2])
+    rotation = np.array([[c, -s], [s, c]])
+    source = (target - truth[:2]) @ rotation  # the reference's points in the moved sensor frame
+    source_normal = target_normal @ rotation
+    beam_unit = target / np.linalg.norm(target, axis=1)[:, None]
+    refined = kernels.point_to_line_refinement(
+        source,
+        source_normal,
+        np.ones(len(source)),
+        300,
+        target,
+        target_normal,
+        np.ones(len(target)),
+        beam_unit,
+        truth + np.array([0.03, 0.02, -0.01]),
+        30,
+        0.3,
+        0.05,
+        0.9,
+        0.5,
+    )
+    assert isinstance(refined, kernels.Refinement)
+    assert refined._fields == (
+        "status",
+        "n_used",
+        "pose",
+        "history",
+        "hessian",
+        "n_matched",
+        "gate",
+        "last_step",
+        "sigma2",
+        "total_weight",
+        "robust_weight",
+        "matched_normal",
+    )
+    assert refined.status == kernels.REFINE_CONVERGED
+    np.testing.assert_allclose(refined.pose, truth, atol=1e-6)
+    np.testing.assert_array_equal(refined.history[-1], refined.pose)
+    used = len(source[:: -(-len(source) // 300)])  # an even subsample of at most 300
+    assert refined.n_used == used and refined.robust_weight.shape == (used,)
+    assert refined.matched_normal.shape == (used, 2)
+    assert 0.9 * refined.n_used <= refined.n_matched <= refined.n_used
+    assert refined.n_matched == np.count_nonzero(refined.robust_weight)
+    assert refined.total_weight == pytest.approx(refined.robust_weight.sum())
+    assert refined.hessian[0, 0] == pytest.approx(
+        np.sum(refined.robust_weight * refined.matched_normal[:, 0] ** 2)
+    )
+    assert 0.05 <= refined.gate <= 0.3 and refined.last_step < 3e-4
+    assert 0.0 <= refined.sigma2 < 1e-10  # noise-free walls
 
 
 @pytest.mark.parametrize(
@@ -462,7 +527,7 @@ def test_refinement_reports_normal_equations_without_a_rotation_as_singular():
     ],
 )
 def test_the_walk_round_the_beams_finds_the_nearest_beam_from_any_start(n, step_deg, start):
-    from ladar_core import kernels
+    from ladar_core.kernels import refinement
 
     rng = np.random.default_rng(7)
     step = np.radians(step_deg)
@@ -483,5 +548,5 @@ def test_the_walk_round_the_beams_finds_the_nearest_beam_from_any_start(n, step_
         # From the nearest beam itself, a few beams off, the first beam and anywhere: one as
         # near (the same beam, or half-way between two, the other).
         for begin in (nearest, (nearest + 5) % len(bearings), 0, int(rng.integers(len(bearings)))):
-            walked = kernels._walk_to_nearest(3 * np.cos(b), 3 * np.sin(b), begin, beam_unit)
+            walked = refinement._walk_to_nearest(3 * np.cos(b), 3 * np.sin(b), begin, beam_unit)
             assert off[walked] == pytest.approx(off[nearest], abs=1e-12), (b, begin)

@@ -395,25 +395,24 @@ class HistogramMatcher(Matcher):
             self._cos_normal_angle,
             cfg.min_inlier_share,
         )
-        status, n_src, pose, history, hessian, n_ok, gate, last_step, sigma2, total = refined[:10]
-        robust, normals = refined[10:]
-        if status != kernels.REFINE_CONVERGED:
-            if status == kernels.REFINE_TOO_FEW:
+        pose, total = refined.pose, refined.total_weight
+        if refined.status != kernels.REFINE_CONVERGED:
+            if refined.status == kernels.REFINE_TOO_FEW:
                 failure = (
-                    f"point-to-line refinement found {n_ok} correspondences of {n_src} "
-                    f"line points (gate {gate:.3f} m)"
+                    f"point-to-line refinement found {refined.n_matched} correspondences of "
+                    f"{refined.n_used} line points (gate {refined.gate:.3f} m)"
                 )
-            elif status == kernels.REFINE_NOT_CONVERGED:
+            elif refined.status == kernels.REFINE_NOT_CONVERGED:
                 # Still moving after every iteration: sliding along a weakly constrained
                 # direction (a hallway whose few cross features the correspondences lose).
                 failure = (
                     f"point-to-line refinement did not converge in {cfg.refine_iterations} "
-                    f"iterations (last step {1e3 * last_step:.1f} mm)"
+                    f"iterations (last step {1e3 * refined.last_step:.1f} mm)"
                 )
             else:
                 failure = "point-to-line refinement met singular normal equations"
-            return {"failure": failure, "diagnostics": {"refine_history": history}}
-        eigenvalues, eigenvectors, inverse = kernels.information_summary(hessian)
+            return {"failure": failure, "diagnostics": {"refine_history": refined.history}}
+        eigenvalues, eigenvectors, inverse = kernels.information_summary(refined.hessian)
         # A direction is unconstrained when its information is a negligible share of the total
         # and no correspondence faces it: the slight tilt of noisy normals along a hallway's
         # walls adds up to a little information that is noise, not a measurement.
@@ -422,8 +421,8 @@ class HistogramMatcher(Matcher):
         weak = np.zeros(2, dtype=bool)
         if eigenvalues[0] < cfg.min_constraint_share * total:  # the smaller one
             weak = eigenvalues < cfg.min_constraint_share * total
-            facing = np.abs(eigenvectors.T @ normals.T) >= 0.5
-            support = facing.astype(float) @ robust
+            facing = np.abs(eigenvectors.T @ refined.matched_normal.T) >= 0.5
+            support = facing.astype(float) @ refined.robust_weight
             weak &= support < cfg.min_direction_support
             for value_is_weak, vector in zip(weak, eigenvectors.T, strict=True):
                 if value_is_weak:
@@ -434,8 +433,8 @@ class HistogramMatcher(Matcher):
                     pose[:2] += vector * float(vector @ (prior_pose[:2] - pose[:2]))
         # A singular matrix has no finite entry in its cofactor inverse (all are over det = 0).
         if weak.any() or not math.isfinite(inverse[0, 0]):
-            inverse = np.linalg.pinv(hessian)
-        covariance = sigma2 * inverse
+            inverse = np.linalg.pinv(refined.hessian)
+        covariance = refined.sigma2 * inverse
         for axis, flag in enumerate(degenerate):
             if flag:
                 covariance[axis, :] = np.inf
@@ -445,11 +444,11 @@ class HistogramMatcher(Matcher):
             pose=pose,
             covariance=covariance,
             degenerate=degenerate,
-            inlier_share=n_ok / max(n_src, 1),
+            inlier_share=refined.n_matched / max(refined.n_used, 1),
             diagnostics={
-                "refine_history": history,
-                "refine_inliers": n_ok,
-                "refine_sigma": math.sqrt(sigma2),
+                "refine_history": refined.history,
+                "refine_inliers": refined.n_matched,
+                "refine_sigma": math.sqrt(refined.sigma2),
                 "information_eigenvalues": eigenvalues / max(total, 1e-12),
                 "direction_support": support,
             },
