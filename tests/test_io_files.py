@@ -116,15 +116,6 @@ def test_every_builtin_scene_round_trips_through_json(tmp_path, name):
     assert (back.name, back.description) == (scene.name, scene.description)
 
 
-@pytest.mark.parametrize("name", sorted(BUILTIN_SCENES))
-def test_committed_scene_files_match_the_builtins(name):
-    from conftest import ROOT
-
-    back = read_scene(ROOT / "data" / "scenes" / f"{name}.json")
-    np.testing.assert_array_equal(back.segments, builtin_scene(name).segments)
-    np.testing.assert_array_equal(back.circles, builtin_scene(name).circles)
-
-
 def test_scene_json_syntax_error_names_the_line(tmp_path):
     path = tmp_path / "bad.json"
     path.write_text('{\n  "schema": "ladar-scene",\n  "version": 1,\n  "segments": [,]\n}\n')

@@ -7,7 +7,14 @@ import numpy as np
 import pytest
 
 from ladar_core.sim.raycast import cast_rays
-from ladar_core.sim.scene import BUILTIN_SCENES, SCENE_SCHEMA, SCENE_VERSION, Scene2D, builtin_scene
+from ladar_core.sim.scene import (
+    BUILTIN_SCENES,
+    SCENE_SCHEMA,
+    SCENE_VERSION,
+    Scene2D,
+    builtin_scene,
+    builtin_scene_file,
+)
 
 BUILTINS = sorted(BUILTIN_SCENES)
 
@@ -167,6 +174,40 @@ def test_builtin_scene_lookup():
 
 def test_builtin_scenes_are_fresh_objects():
     assert builtin_scene("ant") is not builtin_scene("ant")
+
+
+@pytest.mark.parametrize("name", BUILTINS)
+def test_builtin_scene_files_are_package_data_that_read_equal_to_the_builtins(name):
+    from ladar_core.io import read_scene
+
+    path = builtin_scene_file(f" {name.upper()} ")
+    assert path.is_file() and path.name == f"{name}.json"
+    back, scene = read_scene(path), builtin_scene(name)
+    assert type(back) is Scene2D
+    np.testing.assert_array_equal(back.segments, scene.segments)
+    np.testing.assert_array_equal(back.circles, scene.circles)
+    assert back.segment_names == scene.segment_names
+    assert (back.name, back.description) == (scene.name, scene.description)
+
+
+def test_the_scene_files_are_package_data_declared_in_pyproject():
+    """One file per built-in and no other, each matching a glob of
+    ``[tool.setuptools.package-data]`` for ``ladar_core.sim`` (what setuptools puts in a wheel)."""
+    import fnmatch
+    import tomllib
+    from importlib import resources
+    from pathlib import Path
+
+    folder = resources.files("ladar_core.sim") / "scenes"
+    files = sorted(f"scenes/{p.name}" for p in folder.iterdir() if p.is_file())
+    assert files == sorted(f"scenes/{n}.json" for n in BUILTINS)
+    root = Path(__file__).resolve().parent.parent
+    config = tomllib.loads((root / "pyproject.toml").read_text(encoding="utf-8"))
+    globs = config["tool"]["setuptools"]["package-data"]["ladar_core.sim"]
+    for file in files:
+        assert any(fnmatch.fnmatch(file, g) for g in globs), file
+    with pytest.raises(KeyError, match="room100, ant, hallway"):
+        builtin_scene_file("warehouse")
 
 
 def test_room100_matches_fig_3_1():

@@ -2,7 +2,8 @@
 
 A scene is what the simulated laser sees: line segments (walls) and circles (poles, people).
 Scenes serialise to a small versioned JSON document (see :meth:`Scene2D.to_dict`);
-:func:`ladar_core.io.read_scene` and :func:`ladar_core.io.write_scene` read and write files.
+:func:`ladar_core.io.read_scene` and :func:`ladar_core.io.write_scene` read and write files; the
+built-in scenes' JSON copies are package data (:func:`builtin_scene_file`).
 
 Built-in scenes
 ---------------
@@ -40,7 +41,9 @@ Built-in scenes
 from __future__ import annotations
 
 import dataclasses
+import importlib.resources
 import math
+from importlib.resources.abc import Traversable
 
 import numpy as np
 
@@ -51,6 +54,7 @@ __all__ = [
     "SCENE_VERSION",
     "Scene2D",
     "builtin_scene",
+    "builtin_scene_file",
 ]
 
 SCENE_SCHEMA = "ladar-scene"
@@ -292,9 +296,38 @@ def builtin_scene(name: str) -> Scene2D:
     KeyError
         Naming the built-in scenes when ``name`` is not one of them.
     """
-    try:
-        return BUILTIN_SCENES[name.strip().lower()]()
-    except KeyError:
-        raise KeyError(
-            f"unknown scene {name!r}; built-in scenes: {', '.join(BUILTIN_SCENES)}"
-        ) from None
+    return BUILTIN_SCENES[_builtin_name(name)]()
+
+
+def builtin_scene_file(name: str) -> Traversable:
+    """The JSON copy of a built-in scene, package data of :mod:`ladar_core.sim`
+    (``ladar_core/sim/scenes/<name>.json``).
+
+    The file is what :func:`ladar_core.io.write_scene` writes for :func:`builtin_scene`, and
+    :func:`ladar_core.io.read_scene` reads it back equal to it: a start for a scene of one's own
+    (``ladar simulate --scene FILE.json``).
+
+    Parameters
+    ----------
+    name : str
+        ``room100``, ``ant`` or ``hallway`` (case and surrounding spaces ignored).
+
+    Returns
+    -------
+    importlib.resources.abc.Traversable
+        The file (a :class:`pathlib.Path` when the package is installed as files, as it is by
+        pip); open it with ``.open()`` or read it with ``.read_text()``.
+
+    Raises
+    ------
+    KeyError
+        Naming the built-in scenes when ``name`` is not one of them.
+    """
+    return importlib.resources.files(__package__) / "scenes" / f"{_builtin_name(name)}.json"
+
+
+def _builtin_name(name: str) -> str:
+    key = name.strip().lower()
+    if key not in BUILTIN_SCENES:
+        raise KeyError(f"unknown scene {name!r}; built-in scenes: {', '.join(BUILTIN_SCENES)}")
+    return key
