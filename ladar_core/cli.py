@@ -7,7 +7,9 @@
                    [--truth OUT.tum]
     ladar odometry IN.clf[.bz2]|IN.bag|BAGDIR -o OUT.tum [--method NAME] [--rate HZ]
                    [--filter N] [--loops] [--fov-deg DEG] [--scan-period S] [--topic TOPIC]
+                   [--map FILE.png]
     ladar evaluate EST.tum (--relations FILE | --truth FILE.tum) [--max-dt S] [--json]
+                   [--plot FILE.png]
 
 Errors (a missing or malformed file, a bad argument) print one line naming the problem to
 stderr and exit with status 2; stdout carries nothing but what a command is asked to print.
@@ -41,7 +43,7 @@ from .io import (
     write_carmen,
     write_tum,
 )
-from .io.errors import check_outputs
+from .io.errors import atomic_output, check_outputs
 from .io.relations import read_relations
 from .io.rosbag import read_rosbag_scans
 from .io.tum import quaternions_from_euler
@@ -247,7 +249,8 @@ def _read_scans(args) -> ScanSequence:
 
 
 def _cmd_odometry(args) -> int:
-    check_outputs([args.output], inputs=[args.log])
+    _check_png(args.map, "--map")
+    check_outputs([args.output, args.map], inputs=[args.log])
     scans = _read_scans(args)
     if args.scan_period is not None:
         scans = ScanSequence(dataclasses.replace(s, scan_period=args.scan_period) for s in scans)
@@ -282,10 +285,17 @@ def _cmd_odometry(args) -> int:
     if args.loops:
         with tqdm(unit="node", file=sys.stderr, desc="loops", mininterval=0.5, leave=False) as bar:
             closure = close_loops(scans, result, progress=lambda node: bar.update(node + 1 - bar.n))
+        odometry_poses = result.poses_at_all_scans(len(scans))
         result = dataclasses.replace(result, poses=closure.poses)
     poses = result.poses_at_all_scans(len(scans))
     order = np.argsort(scans.times, kind="stable")
     write_tum(args.output, scans.times[order], poses[order])
+    if args.map is not None:
+        panels = [("odometry", poses)]
+        if closure is not None:
+            after = f"after loop closure ({closure.n_loops} loops kept)"
+            panels = [("before loop closure", odometry_poses), (after, poses)]
+        _write_map(args.map, scans, panels, f"{args.log.name}: {args.method}")
     reasons = ", ".join(f"{n} x {why}" for why, n in result.reasons.most_common(3))
     _say(
         f"{len(scans)} scans, {len(result.indices)} matched with {args.method} in "
@@ -304,6 +314,8 @@ def _cmd_odometry(args) -> int:
 
 
 def _cmd_evaluate(args) -> int:
+    _check_png(args.plot, "--plot")
+    check_outputs([args.plot], inputs=[args.estimate, args.relations, args.truth])
     estimate = read_tum(args.estimate)
     if args.relations is not None:
         relations = read_relations(args.relations, strict=not args.lenient)
@@ -333,6 +345,8 @@ def _cmd_evaluate(args) -> int:
         truth = read_tum(args.truth)
         errors = run_errors(estimate.times, estimate.poses_2d(), truth.times, truth.poses_2d())
         report = {"estimate": str(args.estimate), "truth": str(args.truth), "run": errors.summary()}
+    if args.plot is not None:
+        _write_evaluation_plot(args, errors, estimate, truth if args.relations is None else None)
     if args.json:
         print(json.dumps(_finite_or_null(report), indent=2, allow_nan=False))
         return 0
@@ -360,6 +374,94 @@ def _cmd_evaluate(args) -> int:
             for name, value in values.items():
                 print(f"{name:>36}: {_shown(value)}")
     return 0
+
+
+MAP_PANEL_INCHES = 7.0
+"""Width of one panel of ``--map`` (inches; the PNG has the book's 150 dots per inch)."""
+
+
+def _check_png(path: Path | None, option: str) -> None:
+    if path is not None and path.suffix.lower() != ".png":
+        raise CommandError(f"{option} writes a PNG: expected a file name ending .png, got {path}")
+
+
+def _figure(width: float, height: float):
+    """A figure of its own, drawn by Agg: no pyplot, no global state."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(width, height), layout="constrained")
+    FigureCanvasAgg(figure)
+    return figure
+
+
+def _save_png(figure, path: Path) -> None:
+    with atomic_output(path) as temporary:
+        figure.savefig(temporary, format="png")
+
+
+def _write_map(path: Path, scans, panels, title: str) -> None:
+    """The scans drawn at each panel's poses, ``panels`` ``[(title, poses (N, 3)), ...]``."""
+    import matplotlib as mpl
+
+    from .plotting import BOOK_STYLE, map_stride, plot_scan_map
+
+    every = map_stride(scans)
+    drawn = "every scan" if every == 1 else f"1 scan in {every}"
+    with mpl.rc_context(BOOK_STYLE):
+        figure = _figure(MAP_PANEL_INCHES * len(panels), MAP_PANEL_INCHES)
+        axes = figure.subplots(1, len(panels), sharex=True, sharey=True, squeeze=False)[0]
+        for ax, (name, poses) in zip(axes, panels, strict=True):
+            plot_scan_map(scans, poses, ax, every=every)
+            ax.set_title(name)
+        # The height that fits the map's shape (within bounds), plus the titles and legend.
+        (x0, x1), (y0, y1) = axes[0].get_xlim(), axes[0].get_ylim()
+        shape = min(max((y1 - y0) / max(x1 - x0, 1e-9), 0.4), 1.5)
+        figure.set_size_inches(MAP_PANEL_INCHES * len(panels), MAP_PANEL_INCHES * shape + 1.2)
+        figure.suptitle(f"{title}, {len(scans)} scans ({drawn} drawn)")
+        handles, labels = axes[0].get_legend_handles_labels()
+        figure.legend(handles, labels, loc="outside lower center", ncol=len(labels))
+        _save_png(figure, path)
+
+
+def _write_evaluation_plot(args, errors, estimate, truth) -> None:
+    """Against a truth: the estimate on it and the errors along the run; against relations:
+    each relation's errors at its first stamp."""
+    import matplotlib as mpl
+
+    from .plotting import BOOK_STYLE, plot_relation_errors, plot_run_against_truth, plot_run_errors
+
+    with mpl.rc_context(BOOK_STYLE):
+        if truth is not None:
+            figure = _figure(12.0, 5.5)
+            panels = figure.subplot_mosaic(
+                [["path", "position"], ["path", "heading"]], width_ratios=[1.0, 1.1]
+            )
+            panels["heading"].sharex(panels["position"])
+            plot_run_against_truth(errors, truth.times, truth.poses_2d(), panels["path"])
+            panels["path"].legend(loc="best", fontsize="small")
+            panels["path"].set_title("estimate put on the truth at its first pose")
+            plot_run_errors(errors, [panels["position"], panels["heading"]])
+            panels["position"].tick_params(labelbottom=False)
+            final = errors.summary()
+            figure.suptitle(
+                f"{args.estimate.name} against {args.truth.name}: {final['poses']} poses, "
+                f"final error {final['final_position_m']:.3g} m, "
+                f"{final['final_heading_deg']:.3g} deg"
+            )
+        else:
+            figure = _figure(10.0, 6.0)
+            axes = figure.subplots(2, 1, sharex=True)
+            plot_relation_errors(
+                errors, axes, start=float(np.min(estimate.times)), max_dt=args.max_dt
+            )
+            for ax in axes:
+                ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
+            figure.suptitle(
+                f"{args.estimate.name}: errors of {len(errors)} relations of "
+                f"{args.relations.name} (Kümmerle et al. 2009)"
+            )
+        _save_png(figure, args.plot)
 
 
 def _shown(value, decimals: int | None = None) -> str:
@@ -573,6 +675,14 @@ def _parser() -> argparse.ArgumentParser:
         help="seconds one sweep of the scanner takes, to compensate the motion "
         "during a sweep (CARMEN logs do not record it; default 0: instantaneous)",
     )
+    odo.add_argument(
+        "--map",
+        type=Path,
+        default=None,
+        metavar="FILE.png",
+        help="also draw the scans at the estimated poses, with the path, as a PNG (with "
+        "--loops: before and after loop closure, side by side)",
+    )
     odo.set_defaults(run=_cmd_odometry)
 
     ev = commands.add_parser(
@@ -603,6 +713,15 @@ def _parser() -> argparse.ArgumentParser:
         "--lenient",
         action="store_true",
         help="skip and count bad rows of the relations file instead of failing",
+    )
+    ev.add_argument(
+        "--plot",
+        type=Path,
+        default=None,
+        metavar="FILE.png",
+        help="also draw a PNG: the estimate on the truth with the position and heading error "
+        "along the run, or each relation's errors along the run (those within --max-dt "
+        "highlighted)",
     )
     ev.set_defaults(run=_cmd_evaluate)
     return parser

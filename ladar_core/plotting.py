@@ -1,4 +1,4 @@
-"""Figure helpers for the book: each draws on an axes and returns it.
+"""Figure helpers for the book and the ``ladar`` command: each draws on axes and returns them.
 
 Nothing here changes matplotlib's global state on import; :func:`use_book_style` does, when a
 chapter asks for it.
@@ -16,12 +16,20 @@ from .sim.scene import Scene2D
 
 __all__ = [
     "BOOK_STYLE",
+    "MAP_POINTS",
     "centred_correlation",
+    "map_points",
+    "map_stride",
     "plot_correlation",
     "plot_error_bands",
     "plot_histogram_pair",
+    "plot_path",
     "plot_range_statistics",
+    "plot_relation_errors",
+    "plot_run_against_truth",
+    "plot_run_errors",
     "plot_scan",
+    "plot_scan_map",
     "plot_scene",
     "plot_thesis_match",
     "use_book_style",
@@ -469,4 +477,314 @@ def plot_error_bands(
         )
         ax.set_ylabel(ylabel)
     axes[-1].set_xlabel("time (s)")
+    return axes
+
+
+def plot_path(
+    poses,
+    ax=None,
+    *,
+    color="tab:red",
+    linewidth: float = 1.0,
+    label: str | None = "path",
+    start_label: str | None = "start",
+    end_label: str | None = "end",
+):
+    """A path of poses, its start marked by an open circle and its end by a filled square.
+
+    Parameters
+    ----------
+    poses : array_like, shape (N, 2) or (N, 3)
+        Positions ``(x, y)`` (metres), a heading column ignored.
+    ax : matplotlib.axes.Axes, optional
+    color, linewidth, label
+        Of the line (``label=None``: not in the legend).
+    start_label, end_label : str or None
+        Legend labels of the two marks (``None``: not in the legend).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    ax = _axes(ax)
+    xy = np.asarray(poses, dtype=float)[:, :2]
+    ax.plot(xy[:, 0], xy[:, 1], color=color, linewidth=linewidth, label=label, zorder=3)
+    if len(xy):
+        ax.plot(
+            *xy[0],
+            "o",
+            color=color,
+            markerfacecolor="white",
+            markersize=7,
+            markeredgewidth=1.5,
+            label=start_label,
+            zorder=4,
+            linestyle="none",
+        )
+        ax.plot(
+            *xy[-1], "s", color=color, markersize=6, label=end_label, zorder=4, linestyle="none"
+        )
+    ax.set_aspect("equal")
+    return ax
+
+
+MAP_POINTS = 200_000
+"""Most scan points :func:`plot_scan_map` draws by default (a map of them draws in about a
+second)."""
+
+
+def map_stride(scans, max_points: int = MAP_POINTS) -> int:
+    """The smallest ``k`` such that every ``k``-th scan holds at most ``max_points`` beams.
+
+    Parameters
+    ----------
+    scans : sequence of Scan
+    max_points : int
+        At least 1.
+
+    Returns
+    -------
+    int
+        At least 1.
+    """
+    if max_points < 1:
+        raise ValueError(f"Expected max_points of at least 1, got {max_points}")
+    beams = sum(len(s) for s in scans)
+    return max(1, math.ceil(beams / max_points))
+
+
+def map_points(scans, poses, every: int = 1) -> np.ndarray:
+    """The valid points of every ``every``-th scan in the world, each at its scan's pose.
+
+    Parameters
+    ----------
+    scans : sequence of Scan, length N
+    poses : array_like, shape (N, 3)
+        Vehicle pose ``(x, y, psi)`` of each scan (metres, radians); the scan's sensor pose is
+        composed with it. All beams of a scan are put at its one pose.
+    every : int
+        Scans ``0, every, 2 * every, ...``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (M, 2)
+        World points, metres, scan after scan.
+    """
+    from .frames import compose
+
+    poses = np.asarray(poses, dtype=float)
+    if poses.shape != (len(scans), 3):
+        raise ValueError(f"Expected poses of shape ({len(scans)}, 3), got {poses.shape}")
+    if every < 1:
+        raise ValueError(f"Expected every of at least 1, got {every}")
+    chunks = [
+        transform_points(compose(poses[i], scans[i].sensor_pose), scans[i].points())
+        for i in range(0, len(scans), every)
+    ]
+    return np.concatenate(chunks) if chunks else np.zeros((0, 2))
+
+
+def plot_scan_map(
+    scans,
+    poses,
+    ax=None,
+    *,
+    every: int | None = None,
+    max_points: int = MAP_POINTS,
+    color="0.45",
+    markersize: float = 0.8,
+    path_color="tab:red",
+    path_label: str | None = "path",
+):
+    """A 2D map: the scans drawn at their poses as small grey dots, the path on top.
+
+    Parameters
+    ----------
+    scans : sequence of Scan, length N
+    poses : array_like, shape (N, 3)
+        Vehicle pose of each scan (metres, radians), e.g. an odometry's.
+    ax : matplotlib.axes.Axes, optional
+    every : int, optional
+        Draw every ``every``-th scan's valid points (:func:`map_points`); by default the fewest
+        skipped that keep the beams drawn to ``max_points`` (:func:`map_stride`). The path is
+        drawn through every pose.
+    max_points : int
+    color, markersize
+        Of the points (markersize in points).
+    path_color, path_label
+        Of the path (:func:`plot_path`: start and end marked).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        Axes in metres, equal scales.
+    """
+    ax = _axes(ax)
+    every = map_stride(scans, max_points) if every is None else every
+    points = map_points(scans, poses, every)
+    ax.plot(
+        points[:, 0],
+        points[:, 1],
+        ".",
+        color=color,
+        markersize=markersize,
+        markeredgewidth=0,
+        linestyle="none",
+        rasterized=True,
+        zorder=2,
+    )
+    plot_path(poses, ax, color=path_color, linewidth=0.7, label=path_label)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    return ax
+
+
+def _length_unit(largest: float) -> tuple[float, str]:
+    """Scale and unit to show lengths up to ``largest`` metres: cm below 1 m, else m."""
+    return (100.0, "cm") if largest < 1.0 else (1.0, "m")
+
+
+def plot_run_against_truth(errors, truth_times, truth_poses, ax=None, *, color="tab:red"):
+    """The estimate of a run against its true trajectory, anchored as the errors are.
+
+    :func:`~ladar_core.evaluation.metrics.run_errors` compares both trajectories in the frame of
+    their first pose; here the estimate is put where the truth is at the estimate's first stamp
+    (``truth(t0) o estimate(t0)^-1 o estimate``), so that the gap between the two lines is the
+    error drawn by :func:`plot_run_errors`.
+
+    Parameters
+    ----------
+    errors : RunErrors
+        Of the estimate against this truth.
+    truth_times : array_like, shape (M,)
+        Seconds (increasing; repeated rows counted once, as ``run_errors`` does).
+    truth_poses : array_like, shape (M, 3)
+        True poses ``(x, y, psi)``, metres and radians.
+    ax : matplotlib.axes.Axes, optional
+    color
+        Of the estimate (the truth is a broad grey line under it).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    from .frames import compose, relative
+    from .sim.trajectory import Trajectory2D
+
+    ax = _axes(ax)
+    truth_times = np.asarray(truth_times, dtype=float)
+    stamps, first = np.unique(truth_times, return_index=True)
+    truth = Trajectory2D(stamps, np.asarray(truth_poses, dtype=float)[first], name="truth")
+    at_estimate = truth.interpolate(errors.times)
+    anchored = relative(at_estimate[0], at_estimate) + errors.error
+    estimate = compose(at_estimate[0], anchored)
+    plot_path(truth.poses, ax, color="0.6", linewidth=3.0, label="truth")
+    plot_path(
+        estimate,
+        ax,
+        color=color,
+        linewidth=1.0,
+        label="estimate",
+        start_label=None,
+        end_label=None,
+    )
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    return ax
+
+
+def plot_run_errors(errors, axes=None, *, color="tab:red"):
+    """Position and heading error along a run (estimate against truth).
+
+    Parameters
+    ----------
+    errors : RunErrors
+        From :func:`~ladar_core.evaluation.metrics.run_errors`.
+    axes : sequence of 2 matplotlib.axes.Axes, optional
+        Position error ``|(ex, ey)|`` (cm when it stays below 1 m, else m) and heading error
+        (deg, signed), against the time since the first pose (s); default a new figure.
+    color
+
+    Returns
+    -------
+    numpy.ndarray of matplotlib.axes.Axes, shape (2,)
+    """
+    if axes is None:
+        import matplotlib.pyplot as plt
+
+        _, axes = plt.subplots(2, 1, sharex=True)
+    axes = np.asarray(axes, dtype=object).ravel()
+    if axes.size != 2:
+        raise ValueError(f"Expected 2 axes, got {axes.size}")
+    time = errors.times - errors.times[0]
+    position = np.hypot(errors.error[:, 0], errors.error[:, 1])
+    scale, unit = _length_unit(float(position.max()))
+    axes[0].plot(time, scale * position, color=color, linewidth=1.0)
+    axes[0].set_ylabel(f"position error ({unit})")
+    axes[0].set_ylim(bottom=0)
+    axes[1].plot(time, np.degrees(errors.error[:, 2]), color=color, linewidth=1.0)
+    axes[1].axhline(0.0, color="k", linewidth=0.6)
+    axes[1].set_ylabel("heading error (deg)")
+    axes[1].set_xlabel("time since the first pose (s)")
+    return axes
+
+
+def plot_relation_errors(errors, axes=None, *, start=None, max_dt=None):
+    """The translational and rotational error of each relation, at its first stamp.
+
+    Parameters
+    ----------
+    errors : RelationErrors
+        From :func:`~ladar_core.evaluation.metrics.relation_errors` (with its ``t1``).
+    axes : sequence of 2 matplotlib.axes.Axes, optional
+        Translation error (cm when all stay below 1 m, else m) and rotation error (deg) against
+        the time of each relation's first stamp since ``start`` (s); default a new figure.
+    start : float, optional
+        Seconds; default the earliest first stamp.
+    max_dt : float, optional
+        Seconds: the relations spanning at most this are drawn in colour, the others in grey
+        (each group's mean a dashed line); by default all in colour.
+
+    Returns
+    -------
+    numpy.ndarray of matplotlib.axes.Axes, shape (2,)
+    """
+    if errors.t1 is None:
+        raise ValueError("Expected relation errors with the first stamps t1 (relation_errors)")
+    if axes is None:
+        import matplotlib.pyplot as plt
+
+        _, axes = plt.subplots(2, 1, sharex=True)
+    axes = np.asarray(axes, dtype=object).ravel()
+    if axes.size != 2:
+        raise ValueError(f"Expected 2 axes, got {axes.size}")
+    if start is None:
+        start = float(errors.t1.min()) if len(errors) else 0.0
+    time = errors.t1 - start
+    scale, unit = _length_unit(float(errors.translation.max()) if len(errors) else 0.0)
+    values = (scale * errors.translation, np.degrees(errors.rotation))
+    short = np.ones(len(errors), dtype=bool) if max_dt is None else errors.span <= max_dt
+    groups = [(short, "tab:blue", "relations" if max_dt is None else f"span ≤ {max_dt:g} s")]
+    if max_dt is not None:
+        groups.insert(0, (~short, "0.6", f"span > {max_dt:g} s"))
+    for ax, value, shown in zip(axes, values, (unit, "deg"), strict=True):
+        for keep, color, label in groups:
+            n = int(keep.sum())
+            mean = f", mean {value[keep].mean():.3g} {shown}" if n else ""
+            ax.plot(
+                time[keep],
+                value[keep],
+                ".",
+                color=color,
+                markersize=4,
+                markeredgewidth=0,
+                linestyle="none",
+                label=f"{label}: {n}{mean}",
+            )
+            if n:
+                ax.axhline(value[keep].mean(), color=color, linestyle="--", linewidth=1.0)
+        ax.set_ylim(bottom=0)
+    axes[0].set_ylabel(f"translation error ({unit})")
+    axes[1].set_ylabel("rotation error (deg)")
+    axes[1].set_xlabel("first stamp of the relation, since the start (s)")
     return axes

@@ -71,12 +71,15 @@ class RelationErrors:
         ``|t2 - t1|`` of those relations, seconds.
     missing : int
         Relations whose stamps are not in the estimate (not evaluated, and said so).
+    t1 : numpy.ndarray or None, shape (K,)
+        First stamp of each of those relations, seconds (``None`` when not known).
     """
 
     translation: np.ndarray
     rotation: np.ndarray
     span: np.ndarray
     missing: int
+    t1: np.ndarray | None = None
 
     def __len__(self) -> int:
         return self.translation.size
@@ -85,7 +88,11 @@ class RelationErrors:
         """The relations spanning at most ``max_span`` seconds."""
         keep = self.span <= max_span
         return RelationErrors(
-            self.translation[keep], self.rotation[keep], self.span[keep], self.missing
+            self.translation[keep],
+            self.rotation[keep],
+            self.span[keep],
+            self.missing,
+            None if self.t1 is None else self.t1[keep],
         )
 
     def summary(self) -> dict:
@@ -217,6 +224,7 @@ def relation_errors(times, poses, relations: RelationSet) -> RelationErrors:
         rotation=np.abs(wrap_angle(error[:, 2])) if a.size else np.zeros(0),
         span=relations.span[found],
         missing=int((~found).sum()),
+        t1=relations.t1[found],
     )
 
 
@@ -264,13 +272,14 @@ def relation_closures(relations: RelationSet) -> RelationErrors:
     ab, bc, ac = ab[closed], bc[closed], by_key[slot[closed]]
     motion = relations.motion[first]
     if ab.size == 0:
-        return RelationErrors(np.zeros(0), np.zeros(0), np.zeros(0), 0)
+        return RelationErrors(np.zeros(0), np.zeros(0), np.zeros(0), 0, np.zeros(0))
     error = relative(motion[ac], compose(motion[ab], motion[bc]))
     return RelationErrors(
         translation=np.hypot(error[:, 0], error[:, 1]),
         rotation=np.abs(wrap_angle(error[:, 2])),
         span=relations.span[first][ac],
         missing=0,
+        t1=relations.t1[first][ac],
     )
 
 
