@@ -26,7 +26,7 @@ from ladar_core.sim.scene import builtin_scene
 from ladar_core.sim.sensors import get_sensor
 from ladar_core.sim.simulate import simulate_run
 from ladar_core.sim.trajectory import builtin_trajectory
-from ladar_core.vehicle.quadrotor import PROFILE_NAMES, builtin_profile
+from ladar_core.vehicle import PROFILE_NAMES, builtin_profile
 
 CONFIGS = {
     "histogram": ("histogram", {}, OdometryConfig()),

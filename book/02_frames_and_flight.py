@@ -25,13 +25,13 @@
 #
 # What stands in for what:
 #
-# * **The ANT Center's non-linear quadrotor simulator** is `ladar_core.vehicle.quadrotor`, a
-#   rigid-body
+# * **The ANT Center's non-linear quadrotor simulator** is `ladar_core.vehicle`, a rigid-body
 #   model of a 4.5 kg quadrotor with an attitude controller, driven like the thesis's by roll,
 #   pitch, yaw and thrust commands.
 # * **The thesis's Profiles 1–4**, whose command inputs are not published, are command files in
-#   `data/profiles` that we designed to match the thesis's description: 44 s, around the
-#   horseshoe room and back; Profile 2 the reverse; Profiles 3 and 4 the same 3 m further east.
+#   `ladar_core/vehicle/profiles` that we designed to match the thesis's description: 44 s,
+#   around the horseshoe room and back; Profile 2 the reverse; Profiles 3 and 4 the same 3 m
+#   further east.
 # * **The MATLAB geom3d toolbox** the thesis used for beam–plane intersections is our own
 #   vectorised caster `ladar_core.sim.raycast3d`, checked here against Open3D's.
 
@@ -64,7 +64,7 @@ from ladar_core.sim.scene import builtin_scene
 from ladar_core.sim.scene3d import extrude
 from ladar_core.sim.sensors import get_sensor
 from ladar_core.sim.simulate import simulate_run, simulate_run_3d
-from ladar_core.vehicle.quadrotor import PROFILE_NAMES, builtin_profile, flight_summary
+from ladar_core.vehicle import PROFILE_NAMES, builtin_profile, flight_summary
 
 use_book_style()
 rng = np.random.default_rng(SEED)

@@ -82,7 +82,7 @@ from ladar_core.evaluation.experiments import (
 )
 from ladar_core.evaluation.results import reproduction_row, write_results
 from ladar_core.plotting import plot_error_bands, use_book_style
-from ladar_core.vehicle.quadrotor import builtin_profile
+from ladar_core.vehicle import builtin_profile
 
 use_book_style()
 if QUICK:  # the first 24 s of each flight (Profile 4 is in the hallway from 17 s to 29 s)

@@ -79,7 +79,7 @@ from ladar_core.evaluation.results import reproduction_row, write_results
 from ladar_core.plotting import plot_error_bands, plot_scene, use_book_style
 from ladar_core.sim.scene import builtin_scene
 from ladar_core.sim.trajectory import concatenate
-from ladar_core.vehicle.quadrotor import builtin_profile
+from ladar_core.vehicle import builtin_profile
 
 use_book_style()
 if QUICK:  # the thesis's matcher flies the whole run; the improved one its first 30 s

@@ -90,7 +90,7 @@ from ladar_core.sim.scene import builtin_scene
 from ladar_core.sim.sensors import get_sensor
 from ladar_core.sim.simulate import simulate_run
 from ladar_core.sim.trajectory import builtin_trajectory
-from ladar_core.vehicle.quadrotor import builtin_profile
+from ladar_core.vehicle import builtin_profile
 
 use_book_style()
 chapter_start = time.perf_counter()

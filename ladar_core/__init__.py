@@ -6,7 +6,7 @@ them:
 
 * environments and sensors: :mod:`~ladar_core.sim.scene` (2D), :mod:`~ladar_core.sim.scene3d`,
   :mod:`~ladar_core.sim.sensors`;
-* motion: :mod:`~ladar_core.sim.trajectory`, :mod:`~ladar_core.vehicle.quadrotor` (flight profiles
+* motion: :mod:`~ladar_core.sim.trajectory`, :mod:`~ladar_core.vehicle` (flight profiles
   1–4);
 * simulation: :mod:`~ladar_core.sim.raycast`, :mod:`~ladar_core.sim.raycast3d`,
   :mod:`~ladar_core.sim.simulate`, giving :mod:`~ladar_core.scan` objects;

@@ -56,7 +56,7 @@ from .sim.scene3d import Scene3D, extrude
 from .sim.sensors import SENSORS, get_sensor
 from .sim.simulate import simulate_run, simulate_run_3d
 from .sim.trajectory import BUILTIN_TRAJECTORIES, Trajectory3D, builtin_trajectory
-from .vehicle.quadrotor import PROFILE_NAMES, builtin_profile
+from .vehicle import PROFILE_NAMES, builtin_profile
 
 FLIGHT_ALTITUDE = 1.5
 """Height (m) at which a planar trajectory is flown in ``--mode 3d`` (level, mid-room)."""

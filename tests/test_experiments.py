@@ -28,7 +28,7 @@ from ladar_core.frames import relative
 from ladar_core.navigation.odometry import OdometryConfig
 from ladar_core.sim.scene import builtin_scene
 from ladar_core.sim.trajectory import Trajectory3D, builtin_trajectory
-from ladar_core.vehicle.quadrotor import builtin_profile, check_clearance
+from ladar_core.vehicle import builtin_profile, check_clearance
 
 # Short runs: 2 s of the ant loop (20 scans at 10 Hz) with the fast thesis-exact matcher.
 SMALL = Trial(trajectory="ant-loop", duration=2.0, noise=0.02, filter_setting=10)

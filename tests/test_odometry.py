@@ -140,7 +140,7 @@ def test_no_scans_is_an_error():
 def test_levelling_with_an_ins_removes_the_tilt_error():
     from ladar_core.sim.scene3d import builtin_scene_3d
     from ladar_core.sim.simulate import simulate_run_3d
-    from ladar_core.vehicle.quadrotor import builtin_profile
+    from ladar_core.vehicle import builtin_profile
 
     flight = builtin_profile("profile1").trajectory
     keep = flight.times <= 20.0

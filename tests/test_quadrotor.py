@@ -1,7 +1,8 @@
-"""Tests for ladar_core.vehicle.quadrotor: the model, its controller and integrator, the
-profiles."""
+"""Tests for ladar_core.vehicle: the model, its controller and integrator, the command files,
+the profiles."""
 
 import math
+from importlib import resources
 
 import numpy as np
 import pytest
@@ -10,11 +11,10 @@ from ladar_core.frames import nav_from_body_dcm
 from ladar_core.io import FileFormatError
 from ladar_core.sim.scene import builtin_scene
 from ladar_core.sim.trajectory import Trajectory3D
-from ladar_core.vehicle.quadrotor import (
+from ladar_core.vehicle import (
     COMMAND_COLUMNS,
     PROFILE_NAMES,
     PROFILE_SHIFT,
-    PROFILES_DIR,
     AttitudeController,
     CommandSeries,
     FlightReference,
@@ -25,6 +25,8 @@ from ladar_core.vehicle.quadrotor import (
     design_commands,
     flight_summary,
     hover_state,
+    profile_commands,
+    profile_file,
     read_commands,
     reference_from_waypoints,
     simulate_flight,
@@ -438,12 +440,17 @@ def test_unknown_profile():
 
 def test_profile_files_exist_with_documented_units():
     for name in PROFILE_NAMES:
-        text = (PROFILES_DIR / f"{name}.csv").read_text()
+        text = profile_file(name).read_text()
         assert "# units: t s; roll_cmd, pitch_cmd, yaw_cmd deg" in text
         assert ",".join(COMMAND_COLUMNS) in text
-    assert (PROFILES_DIR / "README.md").is_file()
-    first = read_commands(PROFILES_DIR / "profile1.csv")
+    assert (resources.files("ladar_core.vehicle") / "profiles" / "README.md").is_file()
+    with resources.as_file(profile_file("profile1")) as path:
+        first = read_commands(path)
     assert first.attitudes[0, 2] == pytest.approx(math.pi / 2)  # 90 deg: facing north
+    np.testing.assert_array_equal(profile_commands("Profile1").as_array(), first.as_array())
+    assert profile_commands("Profile1").name == "profile1"
+    with pytest.raises(KeyError, match="profile1, profile2, profile3, profile4"):
+        profile_file("profile5")
 
 
 @pytest.mark.parametrize("name", PROFILE_NAMES)
@@ -509,7 +516,7 @@ def test_profile2_retraces_profile1_backwards(profiles):
 def test_profile_replay_is_deterministic(profiles):
     """A slice of Profile 1's file replayed twice gives identical states, and the same as the
     built-in (which replays the four profiles together, in one batch)."""
-    cmd = read_commands(PROFILES_DIR / "profile1.csv")
+    cmd = profile_commands("profile1")
     first = CommandSeries(
         cmd.times[:301],
         cmd.attitudes[:301],

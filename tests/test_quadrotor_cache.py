@@ -3,25 +3,27 @@
 from __future__ import annotations
 
 import os
-import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from ladar_core.vehicle import quadrotor
-from ladar_core.vehicle.quadrotor import (
+from ladar_core.vehicle import (
     CACHE_ENV,
     PROFILE_NAMES,
     builtin_profile,
-    read_commands,
+    builtin_profiles,
+    profile_commands,
     simulate_flights,
 )
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 @pytest.fixture(scope="module")
 def replayed():
     """The four flights replayed from the command files, not through any cache."""
-    series = [read_commands(quadrotor.PROFILES_DIR / f"{n}.csv", name=n) for n in PROFILE_NAMES]
+    series = [profile_commands(n) for n in PROFILE_NAMES]
     return {flight.name: flight for flight in simulate_flights(series)}
 
 
@@ -30,9 +32,9 @@ def fresh(monkeypatch, tmp_path):
     """``builtin_profile`` with an empty in-memory cache and ``LADAR_CACHE_DIR`` at tmp_path;
     the in-memory cache is emptied again afterwards, so that no other test sees these flights."""
     monkeypatch.setenv(CACHE_ENV, str(tmp_path / "cache"))
-    quadrotor._builtin_profiles.cache_clear()
+    builtin_profiles._builtin_profiles.cache_clear()
     yield tmp_path / "cache"
-    quadrotor._builtin_profiles.cache_clear()
+    builtin_profiles._builtin_profiles.cache_clear()
 
 
 def cache_files(directory):
@@ -57,7 +59,7 @@ def no_replay(monkeypatch):
     def refuse(*args, **kwargs):
         raise AssertionError("replayed although a valid cache file was there")
 
-    monkeypatch.setattr(quadrotor, "_simulate_states", refuse)
+    monkeypatch.setattr(builtin_profiles, "_simulate_states", refuse)
 
 
 def replay_from(monkeypatch, flights):
@@ -84,7 +86,7 @@ def replay_from(monkeypatch, flights):
         calls.append(len(series))
         return series, flights[PROFILE_NAMES[0]].times, states
 
-    monkeypatch.setattr(quadrotor, "_simulate_states", replay)
+    monkeypatch.setattr(builtin_profiles, "_simulate_states", replay)
     return calls
 
 
@@ -95,7 +97,7 @@ def test_stored_then_loaded_flights_equal_the_replayed_ones(fresh, monkeypatch, 
         assert stored["states"].shape == (replayed["profile1"].times.size, 4, 16)
     for name in PROFILE_NAMES:
         assert_same_flight(first[name], replayed[name])
-    quadrotor._builtin_profiles.cache_clear()
+    builtin_profiles._builtin_profiles.cache_clear()
     no_replay(monkeypatch)
     for name in PROFILE_NAMES:
         assert_same_flight(builtin_profile(name), replayed[name])
@@ -127,7 +129,7 @@ def test_a_damaged_cache_file_is_replayed_and_overwritten(fresh, monkeypatch, re
         np.savez(path, times=times + 0.01, states=states)
     elif damage == "pickled":
         np.savez(path, times=times, states=np.array([object()] * 3, dtype=object))
-    quadrotor._builtin_profiles.cache_clear()
+    builtin_profiles._builtin_profiles.cache_clear()
     for name in PROFILE_NAMES:
         assert_same_flight(builtin_profile(name), replayed[name])
     assert calls == [4, 4]
@@ -143,11 +145,13 @@ def test_the_key_follows_the_command_files(fresh, monkeypatch, tmp_path, replaye
     builtin_profile("profile1")
     (before,) = cache_files(fresh)
     copy = tmp_path / "profiles"
-    shutil.copytree(quadrotor.PROFILES_DIR, copy)
+    copy.mkdir()
+    for name in PROFILE_NAMES:
+        (copy / f"{name}.csv").write_bytes(builtin_profiles.profile_file(name).read_bytes())
     with open(copy / "profile3.csv", "a") as file:
         file.write("# one more comment line\n")
-    monkeypatch.setattr(quadrotor, "PROFILES_DIR", copy)
-    quadrotor._builtin_profiles.cache_clear()
+    monkeypatch.setattr(builtin_profiles, "_PROFILES", copy)
+    builtin_profiles._builtin_profiles.cache_clear()
     builtin_profile("profile1")
     assert calls == [4, 4]
     files = cache_files(fresh)
@@ -155,12 +159,45 @@ def test_the_key_follows_the_command_files(fresh, monkeypatch, tmp_path, replaye
 
 
 def test_the_key_follows_the_default_vehicle(monkeypatch, tmp_path):
-    paths = quadrotor._profile_paths()
-    key = quadrotor._profiles_cache_file(tmp_path, paths)
-    assert key == quadrotor._profiles_cache_file(tmp_path, paths)
-    heavier = quadrotor.QuadrotorParams(mass=5.0)
-    monkeypatch.setattr(quadrotor, "QuadrotorParams", lambda: heavier)
-    assert quadrotor._profiles_cache_file(tmp_path, paths) != key
+    paths = builtin_profiles._profile_files()
+    key = builtin_profiles._profiles_cache_file(tmp_path, paths)
+    assert key == builtin_profiles._profiles_cache_file(tmp_path, paths)
+    heavier = builtin_profiles.QuadrotorParams(mass=5.0)
+    monkeypatch.setattr(builtin_profiles, "QuadrotorParams", lambda: heavier)
+    assert builtin_profiles._profiles_cache_file(tmp_path, paths) != key
+
+
+def test_the_key_hashes_every_vehicle_module_and_what_the_replay_depends_on():
+    """Every module of the vehicle package (the replay's code since it was split out of one
+    module), the frames, the trajectories and the command-file format."""
+    hashed = {
+        Path(str(source)).resolve().relative_to(ROOT).as_posix()
+        for source in builtin_profiles._cache_key_sources()
+    }
+    vehicle = {
+        p.relative_to(ROOT).as_posix() for p in (ROOT / "ladar_core" / "vehicle").glob("*.py")
+    }
+    assert {"ladar_core/vehicle/dynamics.py", "ladar_core/vehicle/builtin_profiles.py"} <= vehicle
+    others = {"ladar_core/frames.py", "ladar_core/sim/trajectory.py", "ladar_core/io/commands.py"}
+    assert hashed == vehicle | others
+
+
+def test_the_key_follows_the_sources(monkeypatch, tmp_path):
+    source = tmp_path / "dynamics.py"
+    source.write_text("a = 1\n")
+    monkeypatch.setattr(builtin_profiles, "_cache_key_sources", lambda: [source])
+    files = builtin_profiles._profile_files()
+    key = builtin_profiles._profiles_cache_file(tmp_path, files)
+    source.write_text("a = 2\n")
+    assert builtin_profiles._profiles_cache_file(tmp_path, files) != key
+
+
+def test_a_missing_command_file_names_it_and_how_to_regenerate_it(monkeypatch, tmp_path):
+    monkeypatch.setattr(builtin_profiles, "_PROFILES", tmp_path)
+    with pytest.raises(
+        FileNotFoundError, match=r"'profile1' not found.*python -m ladar_core\.vehicle"
+    ):
+        builtin_profiles.profile_commands("profile1")
 
 
 def test_an_unwritable_cache_directory_warns_and_still_gives_the_flights(
@@ -180,12 +217,14 @@ def test_nothing_is_written_without_the_variable(monkeypatch, tmp_path, replayed
     monkeypatch.chdir(tmp_path)
     calls = replay_from(monkeypatch, replayed)
     written = []
-    real_store = quadrotor._store_states
-    monkeypatch.setattr(quadrotor, "_store_states", lambda *a: written.append(a) or real_store(*a))
-    quadrotor._builtin_profiles.cache_clear()
+    real_store = builtin_profiles._store_states
+    monkeypatch.setattr(
+        builtin_profiles, "_store_states", lambda *a: written.append(a) or real_store(*a)
+    )
+    builtin_profiles._builtin_profiles.cache_clear()
     try:
         assert_same_flight(builtin_profile("profile3"), replayed["profile3"])
     finally:
-        quadrotor._builtin_profiles.cache_clear()
+        builtin_profiles._builtin_profiles.cache_clear()
     assert calls == [4] and written == []
     assert os.listdir(tmp_path) == []

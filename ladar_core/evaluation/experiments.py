@@ -109,7 +109,7 @@ from ..sim.sensors import SensorModel, get_sensor
 from ..sim.simulate import simulate_run, simulate_run_3d
 from ..sim.trajectory import BUILTIN_TRAJECTORIES, Trajectory2D, Trajectory3D, builtin_trajectory
 from ..sim.trajectory import concatenate as concatenate_trajectories
-from ..vehicle.quadrotor import PROFILE_NAMES, PROFILES_DIR, Flight, builtin_profile
+from ..vehicle import PROFILE_NAMES, Flight, builtin_profile, profile_file
 from .metrics import run_errors
 
 __all__ = [
@@ -442,7 +442,7 @@ def _digest(trial: Trial) -> str:
 def _source_hash() -> str:
     """SHA-256 of the package's Python sources and the profile command files."""
     digest = hashlib.sha256()
-    files = sorted(_PACKAGE_DIR.rglob("*.py")) + sorted(PROFILES_DIR.glob("*.csv"))
+    files = sorted(_PACKAGE_DIR.rglob("*.py")) + [profile_file(n) for n in sorted(PROFILE_NAMES)]
     for path in files:
         digest.update(path.name.encode())
         digest.update(path.read_bytes())
