@@ -2,9 +2,9 @@
 
 ::
 
-    ladar simulate --scene NAME|FILE.json --trajectory NAME|FILE.csv [--sensor NAME]
-                   [--noise SIGMA_M] [--rate HZ] [--mode 2d|3d] [--seed N] -o OUT.clf
-                   [--truth OUT.tum]
+    ladar simulate --scene NAME|FILE.json --trajectory NAME|FILE.csv
+                   [--sensor NAME|FILE.json] [--noise SIGMA_M] [--rate HZ] [--mode 2d|3d]
+                   [--seed N] -o OUT.clf [--truth OUT.tum]
     ladar odometry IN.clf[.bz2]|IN.bag|BAGDIR -o OUT.tum [--method NAME] [--rate HZ]
                    [--filter N] [--loops] [--fov-deg DEG] [--scan-period S] [--topic TOPIC]
                    [--map FILE.png]
@@ -26,6 +26,7 @@ import dataclasses
 import json
 import math
 import sys
+import textwrap
 import time
 import traceback
 from pathlib import Path
@@ -46,6 +47,7 @@ from .io import (
 from .io.errors import atomic_output, check_outputs
 from .io.relations import read_relations
 from .io.rosbag import read_rosbag_scans
+from .io.sensor_json import read_sensor
 from .io.tum import quaternions_from_euler
 from .matchers import MATCHERS, make_matcher
 from .navigation.loops import close_loops
@@ -53,7 +55,7 @@ from .navigation.odometry import REVISIT_MODES, OdometryConfig, run_odometry
 from .scan import ScanSequence
 from .sim.scene import BUILTIN_SCENES, Scene2D, builtin_scene
 from .sim.scene3d import Scene3D, extrude
-from .sim.sensors import SENSORS, get_sensor
+from .sim.sensors import SENSORS, SensorModel, get_sensor
 from .sim.simulate import simulate_run, simulate_run_3d
 from .sim.trajectory import BUILTIN_TRAJECTORIES, Trajectory3D, builtin_trajectory
 from .vehicle import PROFILE_NAMES, builtin_profile
@@ -86,6 +88,18 @@ def _scene(spec: str):
             f"scene {spec!r} is neither a built-in ({', '.join(BUILTIN_SCENES)}) nor a file"
         )
     return read_scene(path)
+
+
+def _sensor(spec: str) -> SensorModel:
+    """A built-in sensor model by name, or a sensor JSON file (:mod:`ladar_core.io.sensor_json`)."""
+    if spec.strip().lower().replace("_", "-") in SENSORS:
+        return get_sensor(spec)
+    path = Path(spec)
+    if not path.is_file():
+        raise CommandError(
+            f"sensor {spec!r} is neither a built-in ({', '.join(sorted(SENSORS))}) nor a file"
+        )
+    return read_sensor(path)
 
 
 def _trajectory(spec: str, mode: str):
@@ -162,10 +176,10 @@ def _quoted(text: str, limit: int = 40) -> str:
 
 
 def _cmd_simulate(args) -> int:
-    check_outputs([args.output, args.truth], inputs=[args.scene, args.trajectory])
+    check_outputs([args.output, args.truth], inputs=[args.scene, args.trajectory, args.sensor])
     scene = _scene(args.scene)
     trajectory = _trajectory(args.trajectory, args.mode)
-    sensor = get_sensor(args.sensor)
+    sensor = _sensor(args.sensor)
     if isinstance(scene, Scene3D) and args.mode == "2d":
         raise CommandError(f"scene {scene.name!r} is a 3D scene; simulate it with --mode 3d")
     if isinstance(scene, Scene2D):
@@ -484,10 +498,43 @@ def _finite_or_null(value):
     return value
 
 
+EXAMPLES = {
+    "ladar": """\
+  ladar simulate --scene ant --trajectory ant-loop --noise 0.02 --seed 1 -o run.clf --truth run.tum
+  ladar odometry run.clf -o estimate.tum
+  ladar evaluate estimate.tum --truth run.tum
+  ladar simulate --help""",
+    "simulate": """\
+  ladar simulate --scene ant --trajectory ant-loop --noise 0.02 --seed 1 -o run.clf --truth run.tum
+  ladar simulate --scene ant --trajectory profile3 --mode 3d -o p3.clf --truth p3.tum
+  ladar simulate --scene room.json --trajectory path.csv --sensor lms-200 --rate 5 -o run.clf.bz2
+  ladar simulate --scene hallway --trajectory hallway-walk --sensor my-scanner.json -o walk.clf""",
+    "odometry": """\
+  ladar odometry run.clf -o estimate.tum
+  ladar odometry intel.clf.bz2 -o intel.tum --method thesis --filter 15 --rate 5
+  ladar odometry run.bag -o run.tum --topic /scan --order stamp
+  ladar odometry intel.clf.bz2 -o intel-loops.tum --loops""",
+    "evaluate": """\
+  ladar evaluate estimate.tum --truth run.tum
+  ladar evaluate estimate.tum --truth run.tum --json
+  ladar evaluate intel.tum --relations intel.relations --max-dt 10""",
+}
+"""The examples that end each command's ``--help`` (and ``ladar --help``)."""
+
+
+def _help(command: str, description: str) -> dict:
+    """The help of a command: its description wrapped, then its examples as written."""
+    return {
+        "description": textwrap.fill(description, width=79),
+        "epilog": f"examples:\n{EXAMPLES[command]}",
+        "formatter_class": argparse.RawDescriptionHelpFormatter,
+    }
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="ladar",
-        description="Simulate, match and evaluate 2D laser scans (ladar_core).",
+        **_help("ladar", "Simulate, match and evaluate 2D laser scans (ladar_core)."),
     )
     parser.add_argument("--version", action="version", version=f"ladar {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
@@ -500,9 +547,10 @@ def _parser() -> argparse.ArgumentParser:
         "simulate",
         parents=[common],
         help="simulate a laser log along a trajectory",
-        description=(
+        **_help(
+            "simulate",
             "Simulate the scans of a laser moving along a trajectory through a scene and write "
-            "them as a CARMEN log: FLASER for a 180 deg scanner, ROBOTLASER1 otherwise."
+            "them as a CARMEN log: FLASER for a 180 deg scanner, ROBOTLASER1 otherwise.",
         ),
     )
     sim.add_argument(
@@ -518,8 +566,10 @@ def _parser() -> argparse.ArgumentParser:
     sim.add_argument(
         "--sensor",
         default="ld-oem-1000",
-        choices=sorted(SENSORS),
-        help="sensor model (default: ld-oem-1000)",
+        metavar="NAME|FILE.json",
+        help=f"built-in sensor model ({', '.join(sorted(SENSORS))}; default: ld-oem-1000) or a "
+        "sensor JSON file (schema ladar-sensor: field of view, angular resolution, min/max "
+        "range, range noise, scan rate; see ladar_core.io.sensor_json)",
     )
     sim.add_argument(
         "--noise",
@@ -588,10 +638,11 @@ def _parser() -> argparse.ArgumentParser:
         "odometry",
         parents=[common],
         help="estimate poses along a laser log by scan matching",
-        description=(
+        **_help(
+            "odometry",
             "Match the scans of a CARMEN log (FLASER or ROBOTLASER1) and write one TUM pose per "
             "input scan, in input order, the first being the identity. The log's wheel odometry "
-            "is not used. Bad lines are skipped and counted."
+            "is not used. Bad lines are skipped and counted.",
         ),
     )
     odo.add_argument(
@@ -689,12 +740,13 @@ def _parser() -> argparse.ArgumentParser:
         "evaluate",
         parents=[common],
         help="score an estimated trajectory",
-        description=(
+        **_help(
+            "evaluate",
             "Score a TUM trajectory with the relation metric of Kummerle et al. (2009) against a "
             ".relations file (mean and standard deviation of translational and rotational "
             "error), or against a true TUM trajectory (errors along the run, drift per minute, "
             "1 s relative pose error). With relations it also reports how well the relations "
-            "agree with each other: the closure error of every triangle a->b, b->c, a->c."
+            "agree with each other: the closure error of every triangle a->b, b->c, a->c.",
         ),
     )
     ev.add_argument("estimate", type=Path, metavar="EST.tum")

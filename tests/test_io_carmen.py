@@ -67,6 +67,18 @@ def test_180_degree_log_round_trips_as_flaser(tmp_path):
     np.testing.assert_allclose(log.robot_poses, run.truth.poses, atol=PRINT_PRECISION)
 
 
+@pytest.mark.parametrize("sensor", ["lms-100", "urg-04lx"])
+def test_a_symmetric_scan_wider_than_180_degrees_round_trips_as_robotlaser1(tmp_path, sensor):
+    """FLASER carries no geometry and reads as 180 deg: a 270 deg scan written so came back
+    squeezed into 180 deg."""
+    run = _simulated(sensor)
+    path = tmp_path / "sim.clf"
+    write_carmen(path, run.scans)
+    log = read_carmen(path)
+    assert set(log.messages) == {"ROBOTLASER1"}
+    _assert_same_scans(log.scans, run.scans)
+
+
 def test_flaser_refuses_a_360_degree_scan(tmp_path):
     run = _simulated("ld-oem-1000")
     with pytest.raises(ValueError, match="FLASER cannot represent"):

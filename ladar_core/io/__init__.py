@@ -11,6 +11,7 @@ from .errors import FileFormatError
 from .relations import Relations, read_relations
 from .rosbag import read_rosbag_scans, write_rosbag_scans
 from .scene_json import read_scene, write_scene
+from .sensor_json import read_sensor, write_sensor
 from .trajectory_csv import read_trajectory_csv, write_trajectory_csv
 from .tum import TumTrajectory, read_tum, write_tum
 
@@ -26,12 +27,14 @@ __all__ = [
     "read_relations",
     "read_rosbag_scans",
     "read_scene",
+    "read_sensor",
     "read_trajectory_csv",
     "read_tum",
     "write_carmen",
     "write_command_file",
     "write_rosbag_scans",
     "write_scene",
+    "write_sensor",
     "write_trajectory_csv",
     "write_tum",
 ]

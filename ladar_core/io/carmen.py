@@ -362,7 +362,7 @@ def _no_return(records, max_range, params) -> tuple[float, str]:
 
 
 def read_carmen(
-    path,
+    path: str | os.PathLike[str],
     *,
     strict: bool = True,
     fov_deg: float | None = None,
@@ -545,11 +545,17 @@ def _build_log(
     )
 
 
-def _flaser_compatible(scan: Scan) -> bool:
+def _flaser_compatible(scan: Scan, *, half_turn: bool = False) -> bool:
+    """Whether a ``FLASER`` line can carry ``scan``: evenly spaced beams over a field of view
+    symmetric about the x axis, ends included; with ``half_turn``, also spanning 180 deg, the
+    field of view :func:`read_carmen` assumes (FLASER carries no geometry: a 270 deg scan
+    written so reads back squeezed into 180 deg unless ``fov_deg`` says otherwise)."""
     n = len(scan)
     if n < 2:
         return False
     fov = scan.angles[-1] - scan.angles[0]
+    if half_turn and abs(fov - math.pi) > 1e-9:
+        return False
     expected = -0.5 * fov + fov / (n - 1) * np.arange(n)
     return bool(np.allclose(scan.angles, expected, rtol=0, atol=1e-9))
 
@@ -593,8 +599,9 @@ def write_carmen(
         The robot pose to log with each scan (for instance wheel odometry); default zeros. The
         laser pose is the robot pose composed with the scan's ``sensor_pose``.
     message : {"FLASER", "ROBOTLASER1"}, optional
-        Default: ``FLASER`` when the beams span a symmetric field of view with ends included
-        (a 180 deg scanner), ``ROBOTLASER1`` otherwise (a 360 deg scanner must be written so).
+        Default: ``FLASER`` when the beams span -90 to 90 deg evenly with ends included (a 180
+        deg scanner, what the reader assumes of a FLASER line), ``ROBOTLASER1`` otherwise (a
+        360 deg scanner must be written so; a 270 deg one then reads back as it was).
     hostname : str
     precision : int
         Decimals of ranges, poses and time stamps. Beam geometry is written exactly (shortest
@@ -623,7 +630,10 @@ def write_carmen(
         periods = {scan.scan_period for scan in scans}
         if len(periods) == 1 and (period := periods.pop()) > 0:
             out.write(f"PARAM {_SCAN_PERIOD_PARAM} {period!r} {hostname} 0\n")
-        kinds = [message or ("FLASER" if _flaser_compatible(s) else "ROBOTLASER1") for s in scans]
+        kinds = [
+            message or ("FLASER" if _flaser_compatible(s, half_turn=True) else "ROBOTLASER1")
+            for s in scans
+        ]
         limits = {s.max_range for s, kind in zip(scans, kinds, strict=True) if kind == "FLASER"}
         if len(limits) == 1 and math.isfinite(limit := limits.pop()):
             out.write(f"PARAM {_MAX_RANGE_PARAM} {limit!r} {hostname} 0\n")

@@ -99,7 +99,13 @@ def _unreadable(path: Path, bag: Path, exc: Exception) -> FileFormatError:
     return FileFormatError(path, None, f"not a readable ROS bag ({_short(exc)})")
 
 
-def read_rosbag_scans(path, *, topic: str | None = None, strict: bool = True, order: str = "stamp"):
+def read_rosbag_scans(
+    path: str | os.PathLike[str],
+    *,
+    topic: str | None = None,
+    strict: bool = True,
+    order: str = "stamp",
+) -> tuple[ScanSequence, tuple[SkippedLine, ...]]:
     """Read the LaserScan messages of a ROS 1 (``.bag``) or ROS 2 (directory or ``.db3``/``.mcap``
     within one) bag.
 

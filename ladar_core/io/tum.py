@@ -7,12 +7,16 @@ from __future__ import annotations
 
 import dataclasses
 import os
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..frames import check_poses
 from ..sim.trajectory import Trajectory2D
 from .errors import FileFormatError, numbered_lines, open_text
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "TumTrajectory",
@@ -95,7 +99,14 @@ def quaternions_from_euler(attitudes) -> np.ndarray:
     )
 
 
-def write_tum(path, times, poses, *, precision: int = 6, sort: bool = False) -> None:
+def write_tum(
+    path: str | os.PathLike[str],
+    times: ArrayLike,
+    poses: ArrayLike,
+    *,
+    precision: int = 6,
+    sort: bool = False,
+) -> None:
     """Write a TUM trajectory, one row per pose in the order given or sorted by time.
 
     Parameters
@@ -135,7 +146,7 @@ def write_tum(path, times, poses, *, precision: int = 6, sort: bool = False) -> 
         np.savetxt(out, rows, fmt=f"%.{precision}f")
 
 
-def read_tum(path) -> TumTrajectory:
+def read_tum(path: str | os.PathLike[str]) -> TumTrajectory:
     """Read a TUM trajectory (``#`` comments and blank lines allowed).
 
     Raises

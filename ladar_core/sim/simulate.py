@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -29,6 +30,9 @@ from .scene import Scene2D
 from .scene3d import Scene3D
 from .sensors import SensorModel
 from .trajectory import Trajectory2D, Trajectory3D
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "MAX_SIMULATED_RANGES",
@@ -265,7 +269,7 @@ def simulate_run(
     noise_sigma: float | None = None,
     dropout: float = 0.0,
     rng: np.random.Generator | None = None,
-    sensor_pose=(0.0, 0.0, 0.0),
+    sensor_pose: ArrayLike = (0.0, 0.0, 0.0),
     in_scan_motion: bool = True,
 ) -> SimulatedRun:
     """Simulate the scans a vehicle takes along a trajectory.
