@@ -8,6 +8,7 @@ import contextlib
 import gzip
 import os
 import tempfile
+import zlib
 from collections.abc import Iterable, Iterator
 from pathlib import Path
 
@@ -56,7 +57,62 @@ def open_text(path, mode: str = "r"):
         return _atomic_text(path)
     if mode != "r":
         raise ValueError(f"Expected mode 'r' or 'w', got {mode!r}")
-    return _open_text(Path(os.fspath(path)), "r")
+    path = Path(os.fspath(path))
+    handle = _open_text(path, "r")
+    return _CheckedReader(path, handle) if path.suffix in (".bz2", ".gz") else handle
+
+
+_CORRUPT = (EOFError, OSError, zlib.error)
+"""What reading a truncated or corrupt ``.bz2``/``.gz`` stream raises."""
+
+
+class _CorruptData(FileFormatError):
+    """Truncated or corrupt compressed data (``detail``: what the decompressor said)."""
+
+    def __init__(self, path, detail: BaseException):
+        self.detail = str(detail)
+        super().__init__(path, None, f"compressed data ends or is corrupt ({self.detail})")
+
+
+class _CheckedReader:
+    """A compressed text file whose truncated or corrupt data raises :class:`FileFormatError`
+    naming the file, whichever way it is read (``read``, ``readline``, iteration)."""
+
+    def __init__(self, path: Path, handle):
+        self._path, self._handle = path, handle
+
+    def _fail(self, exc: BaseException):
+        return _CorruptData(self._path, exc)
+
+    def read(self, size: int = -1) -> str:
+        try:
+            return self._handle.read(size)
+        except _CORRUPT as exc:
+            raise self._fail(exc) from None
+
+    def readline(self, size: int = -1) -> str:
+        try:
+            return self._handle.readline(size)
+        except _CORRUPT as exc:
+            raise self._fail(exc) from None
+
+    def __iter__(self):
+        return self
+
+    def __next__(self) -> str:
+        try:
+            return next(self._handle)
+        except _CORRUPT as exc:
+            raise self._fail(exc) from None
+
+    def close(self) -> None:
+        self._handle.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc_info) -> None:
+        self.close()
 
 
 def _open_text(path: Path, mode: str, name: Path | None = None):
@@ -179,7 +235,8 @@ def numbered_lines(path, handle) -> Iterator[tuple[int, str]]:
     try:
         for number, line in enumerate(handle, start=1):
             yield number, line
-    except (EOFError, OSError) as exc:
+    except (*_CORRUPT, _CorruptData) as exc:
+        detail = exc.detail if isinstance(exc, _CorruptData) else str(exc)
         raise FileFormatError(
-            path, number + 1, f"compressed data ends or is corrupt after line {number} ({exc})"
+            path, number + 1, f"compressed data ends or is corrupt after line {number} ({detail})"
         ) from None

@@ -32,11 +32,17 @@ def read_scene(path) -> Scene2D | Scene3D:
         doc = json.loads(text)
     except json.JSONDecodeError as exc:
         raise FileFormatError(path, exc.lineno, f"not valid JSON: {exc.msg}") from None
-    schema = doc.get("schema") if isinstance(doc, dict) else None
+    except RecursionError:
+        raise FileFormatError(path, None, "not valid JSON: nested too deeply") from None
+    if not isinstance(doc, dict):
+        raise FileFormatError(path, None, f"expected a JSON object, got a {type(doc).__name__}")
+    schema = doc.get("schema")
+    if schema is not None and not isinstance(schema, str):
+        raise FileFormatError(path, None, f"expected a 'schema' string, got {schema!r:.40}")
     scene_class = _SCENE_CLASSES.get(schema, Scene2D)
     try:
         return scene_class.from_dict(doc)
-    except ValueError as exc:
+    except (ValueError, TypeError, KeyError) as exc:
         if scene_class is Scene2D and schema is not None and schema != SCENE_SCHEMA:
             known = " or ".join(repr(s) for s in _SCENE_CLASSES)
             raise FileFormatError(
