@@ -13,12 +13,15 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 from ..frames import check_poses, compose, relative, wrap_angle
 from ..navigation.posegraph import diagonal_information, optimize_pose_graph
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "RelationErrors",
@@ -184,7 +187,7 @@ def _relation_indices(times: np.ndarray, relations: RelationSet) -> tuple[np.nda
     return positions(relations.t1), positions(relations.t2)
 
 
-def relation_errors(times, poses, relations: RelationSet) -> RelationErrors:
+def relation_errors(times: ArrayLike, poses: ArrayLike, relations: RelationSet) -> RelationErrors:
     """The relation metric of an estimated trajectory.
 
     Parameters
@@ -420,7 +423,14 @@ class RunErrors:
         return out
 
 
-def run_errors(times, poses, truth_times, truth_poses, *, rpe_span: float = 1.0) -> RunErrors:
+def run_errors(
+    times: ArrayLike,
+    poses: ArrayLike,
+    truth_times: ArrayLike,
+    truth_poses: ArrayLike,
+    *,
+    rpe_span: float = 1.0,
+) -> RunErrors:
     """Compare an estimate with the true trajectory at the estimate's time stamps.
 
     Parameters

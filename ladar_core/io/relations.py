@@ -47,7 +47,7 @@ class Relations:
         return np.abs(self.t2 - self.t1)
 
 
-def read_relations(path, *, strict: bool = True) -> Relations:
+def read_relations(path: str | os.PathLike[str], *, strict: bool = True) -> Relations:
     """Read a ``.relations`` file: ``t1 t2 dx dy dz roll pitch yaw`` per line.
 
     Parameters
