@@ -15,6 +15,14 @@ from pathlib import Path
 __all__ = ["FileFormatError", "atomic_output", "check_outputs", "numbered_lines", "open_text"]
 
 
+MAX_REASON = 200
+"""Longest reason a :class:`FileFormatError` carries (characters): a message stays one line."""
+
+MAX_MAGNITUDE = 1e9
+"""Largest coordinate (metres) or time stamp magnitude a trajectory or relation file may hold
+beyond its time stamps' own: larger values are no 2D laser run, and squaring them overflows."""
+
+
 class FileFormatError(ValueError):
     """A file that cannot be read as the format it should have.
 
@@ -29,6 +37,9 @@ class FileFormatError(ValueError):
     """
 
     def __init__(self, path, line: int | None, reason: str):
+        reason = " ".join(str(reason).split())  # one line
+        if len(reason) > MAX_REASON:
+            reason = reason[: MAX_REASON - 1] + "…"
         self.path = str(path)
         self.line = line
         self.reason = reason

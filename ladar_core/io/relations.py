@@ -13,7 +13,7 @@ import os
 import numpy as np
 
 from .carmen import SkippedLine
-from .errors import FileFormatError, numbered_lines, open_text
+from .errors import MAX_MAGNITUDE, FileFormatError, numbered_lines, open_text
 
 __all__ = ["Relations", "read_relations"]
 
@@ -82,6 +82,8 @@ def read_relations(path: str | os.PathLike[str], *, strict: bool = True) -> Rela
                 else:
                     if not all(math.isfinite(v) for v in values):
                         reason = "non-finite field"
+                    elif max(abs(v) for v in values[2:]) > MAX_MAGNITUDE:
+                        reason = f"a motion beyond {MAX_MAGNITUDE:.0e} m or rad"
             if reason is not None:
                 if strict:
                     raise FileFormatError(path, number, reason)

@@ -34,11 +34,15 @@ def read_trajectory_csv(path, *, name: str | None = None) -> Trajectory2D:
     """
     path = os.fspath(path)
     with open_text(path) as handle:
-        rows = [
-            (number, row)
-            for number, row in enumerate(csv.reader(handle), start=1)
-            if row and not row[0].lstrip().startswith("#")
-        ]
+        reader = csv.reader(handle)
+        try:
+            rows = [
+                (number, row)
+                for number, row in enumerate(reader, start=1)
+                if row and not row[0].lstrip().startswith("#")
+            ]
+        except csv.Error as exc:
+            raise FileFormatError(path, reader.line_num, f"not CSV ({exc})") from None
     if not rows:
         raise FileFormatError(path, None, "empty trajectory file")
     header_line, header = rows[0]

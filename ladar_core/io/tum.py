@@ -13,7 +13,7 @@ import numpy as np
 
 from ..frames import check_poses
 from ..sim.trajectory import Trajectory2D
-from .errors import FileFormatError, numbered_lines, open_text
+from .errors import MAX_MAGNITUDE, FileFormatError, numbered_lines, open_text
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
@@ -171,6 +171,12 @@ def read_tum(path: str | os.PathLike[str]) -> TumTrajectory:
                 raise FileFormatError(path, number, "non-numeric field") from None
             if not np.all(np.isfinite(values)):
                 raise FileFormatError(path, number, "non-finite field")
+            if max(abs(v) for v in values[1:]) > MAX_MAGNITUDE:
+                raise FileFormatError(
+                    path,
+                    number,
+                    f"a position beyond {MAX_MAGNITUDE:.0e} m or a quaternion not of unit length",
+                )
             norm = float(np.linalg.norm(values[4:]))
             if abs(norm - 1.0) > _UNIT_TOLERANCE:
                 raise FileFormatError(path, number, f"quaternion of length {norm:.6f}, not 1")
