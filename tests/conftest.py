@@ -93,7 +93,8 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
     )
     if module is None or not module.FUZZ_OUTCOMES:
         return
-    outcomes, seconds, messages = module.FUZZ_OUTCOMES, module.FUZZ_SECONDS, module.FUZZ_MESSAGES
+    outcomes, messages = module.FUZZ_OUTCOMES, module.FUZZ_MESSAGES
+    seconds, cpu = module.FUZZ_SECONDS, getattr(module, "FUZZ_CPU_SECONDS", {})
     write = terminalreporter.write_line
     terminalreporter.section("fuzzing: examples and outcomes (tests/test_fuzz.py)")
     totals: dict[str, int] = {}
@@ -103,10 +104,12 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
         for kind, n in kinds.items():
             totals[kind] = totals.get(kind, 0) + n
         listed = ", ".join(f"{kind}: {n}" for kind, n in sorted(kinds.items()))
-        write(f"{test}: {examples} examples in {seconds.get(test, 0.0):.1f} s ({listed})")
+        took = f"{seconds.get(test, 0.0):.1f} s ({cpu.get(test, 0.0):.1f} s CPU)"
+        write(f"{test}: {examples} examples in {took}; {listed}")
     examples = sum(n for (_, kind), n in outcomes.items() if kind == "examples")
     write(
-        f"all: {examples} examples in {sum(seconds.values()):.1f} s; "
+        f"all: {examples} examples in {sum(seconds.values()):.1f} s "
+        f"({sum(cpu.values()):.1f} s CPU); "
         + ", ".join(f"{kind}: {n}" for kind, n in sorted(totals.items()))
     )
     common = messages.most_common(12)

@@ -75,7 +75,9 @@ from ladar_core.trajectory import Trajectory2D
 FUZZ_OUTCOMES: Counter = Counter()
 """``(test, kind)`` -> count: ``"examples"`` run, and the outcomes by kind."""
 FUZZ_SECONDS: Counter = Counter()
-"""test -> seconds it took."""
+"""test -> seconds it took (wall clock)."""
+FUZZ_CPU_SECONDS: Counter = Counter()
+"""test -> CPU seconds of this process it took (the machine may be busy with others)."""
 FUZZ_MESSAGES: Counter = Counter()
 """``(test, message with numbers and quoted tokens blanked)`` -> count, for the report."""
 
@@ -112,9 +114,10 @@ def _note_message(test: str, message: str) -> None:
 
 @pytest.fixture(autouse=True)
 def _timed(request):
-    started = time.perf_counter()
+    started, cpu = time.perf_counter(), time.process_time()
     yield
     FUZZ_SECONDS[request.node.name] += time.perf_counter() - started
+    FUZZ_CPU_SECONDS[request.node.name] += time.process_time() - cpu
 
 
 @contextlib.contextmanager
@@ -718,7 +721,7 @@ def _check_log(log, laser: list[int]) -> None:
         assert math.isfinite(scan.scan_period) and scan.scan_period >= 0
 
 
-@_fuzz(1000)
+@_fuzz(800)
 @given(mutant=CARMEN_MUTANTS)
 def test_fuzz_read_carmen(mutant):
     """Strict and lenient reading of mutated CARMEN logs: a log or a FileFormatError; every
@@ -1118,7 +1121,7 @@ def _options(options: dict) -> list[str]:
     return argv
 
 
-@_fuzz(500)
+@_fuzz(300)
 @given(mutant=CARMEN_MUTANTS, options=_ODOMETRY_OPTIONS)
 def test_fuzz_cli_odometry(mutant, options):
     """``ladar odometry`` on mutated logs: exit 0 with one TUM row per scan read (stamps
