@@ -11,6 +11,7 @@ import pandas as pd
 import pytest
 
 from ladar_core.evaluation import experiments
+from ladar_core.evaluation.catalog import named_trajectory
 from ladar_core.evaluation.experiments import (
     THESIS_ODOMETRY,
     Trial,
@@ -92,7 +93,7 @@ def test_3d_mode_of_a_level_flight_equals_2d_and_tilt_changes_it():
 def test_extended_run_is_p1_p3_p1_p3_with_transits():
     trial = Trial(trajectory="Profile1 + profile3+profile1+profile3", duration=1.0, seed=1)
     assert trial.trajectory == "profile1+profile3+profile1+profile3"
-    flight = experiments._named_trajectory(trial.trajectory)
+    flight = named_trajectory(trial.trajectory)
     assert flight.duration == pytest.approx(236.0)  # the thesis's 3 min 56 s
     steps = np.linalg.norm(np.diff(flight.positions, axis=0), axis=1)
     assert steps.max() < 0.05  # continuous at 100 Hz (under 5 m/s)
@@ -116,15 +117,15 @@ def test_extended_run_is_p1_p3_p1_p3_with_transits():
         ({"matcher_settings": {"window": -1.0}}, "bad settings for matcher"),
         ({"matcher": "icp", "filter_setting": 5}, "takes no filter"),
         ({"matcher": "lines"}, "takes no filter"),
-        ({"noise": -0.01}, "noise >= 0"),
-        ({"noise": math.nan}, "finite number for noise"),
+        ({"noise": -0.01}, "Trial.noise to be a finite number >= 0"),
+        ({"noise": math.nan}, "Trial.noise to be a finite number >= 0, got nan"),
         ({"rate": 20.0}, r"update rate in \(0, 10\] Hz"),
         ({"rate": 0.0}, "update rate"),
         ({"sensor": "lidar-x"}, "unknown sensor"),
-        ({"mode": "4d"}, "mode '2d' or '3d'"),
+        ({"mode": "4d"}, "Trial.mode to be one of '2d', '3d'"),
         ({"odometry": OdometryConfig(rate=5.0)}, "Trial.rate"),
         ({"level": True}, "needs mode='3d'"),
-        ({"duration": 0.0}, "positive duration"),
+        ({"duration": 0.0}, r"Trial.duration to be a finite number > 0"),
     ],
 )
 def test_bad_trials_raise_clear_errors(changes, message):
@@ -137,7 +138,7 @@ def test_bad_sweeps_raise_before_any_work(monkeypatch):
         raise AssertionError("no trial should run")
 
     monkeypatch.setattr(experiments, "run_trial", refuse)
-    with pytest.raises(ValueError, match="noise >= 0"):
+    with pytest.raises(ValueError, match=r"Trial\.noise to be a finite number >= 0"):
         sweep({"noise": [0.02, -1.0]}, root_seed=1, **QUIET)
     with pytest.raises(ValueError, match="derives the seeds"):
         sweep(dataclasses.replace(SMALL, seed=4), root_seed=1, **QUIET)

@@ -41,7 +41,7 @@ def test_bad_settings_are_refused_everywhere_with_one_message(setting):
         lambda s: HistogramConfig(filter_setting=s),
         lambda s: Trial(filter_setting=s),
     ):
-        with pytest.raises(ValueError, match="filter_setting of 0 or more points"):
+        with pytest.raises(ValueError, match=r"setting to be an integer in \[0, 1000\], got"):
             make(setting)
 
 

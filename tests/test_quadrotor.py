@@ -72,11 +72,11 @@ def test_default_parameters_are_a_plausible_heavy_quadrotor():
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"mass": -1.0}, "mass to be positive"),
-        ({"inertia": (0.1, 0.1)}, "inertia as"),
-        ({"inertia": (0.1, math.nan, 0.1)}, "inertia to be positive"),
+        ({"mass": -1.0}, r"QuadrotorParams\.mass to be a finite number > 0"),
+        ({"inertia": (0.1, 0.1)}, "inertia to be three positive numbers"),
+        ({"inertia": (0.1, math.nan, 0.1)}, "inertia to be three positive numbers"),
         ({"rotor_speed_max": 400.0}, "hover rotor speed"),
-        ({"linear_drag_xy": -0.1}, "linear_drag_xy >= 0"),
+        ({"linear_drag_xy": -0.1}, "linear_drag_xy to be a finite number >= 0"),
     ],
 )
 def test_params_validation(kwargs, match):

@@ -140,7 +140,7 @@ def test_sensor_models_are_frozen():
     ],
 )
 def test_invalid_sensor_fields_raise(field, value):
-    with pytest.raises(ValueError, match=f"invalid {field}"):
+    with pytest.raises(ValueError, match=f"Expected SensorModel.{field} to be a finite number"):
         get_sensor("ld-oem-1000").replace(**{field: value})
 
 

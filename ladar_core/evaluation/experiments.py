@@ -99,17 +99,18 @@ import numpy as np
 import pandas as pd
 
 from .. import __version__
+from ..checks import check_integer, check_real, expected
 from ..frames import compose, wrap_angle
-from ..matchers import MATCHERS, make_matcher
+from ..matchers import MATCHERS, REGISTRY, make_matcher
 from ..navigation.odometry import OdometryConfig, run_odometry
 from ..prep.filters import check_filter_setting
-from ..sim.scene import BUILTIN_SCENES, Scene2D, builtin_scene
-from ..sim.scene3d import Scene3D, builtin_scene_3d, extrude
+from ..sim.scene import Scene2D
+from ..sim.scene3d import Scene3D, extrude
 from ..sim.sensors import SensorModel, get_sensor
 from ..sim.simulate import simulate_run, simulate_run_3d
-from ..sim.trajectory import BUILTIN_TRAJECTORIES, Trajectory2D, Trajectory3D, builtin_trajectory
-from ..sim.trajectory import concatenate as concatenate_trajectories
-from ..vehicle import PROFILE_NAMES, Flight, builtin_profile, profile_file
+from ..sim.trajectory import Trajectory2D, Trajectory3D
+from ..vehicle import PROFILE_NAMES, Flight, profile_file
+from .catalog import named_trajectory, resolve_scene, scene_name, trajectory_name
 from .metrics import run_errors
 
 __all__ = [
@@ -129,7 +130,7 @@ __all__ = [
     "trial_seeds",
 ]
 
-THESIS_ODOMETRY = OdometryConfig(keyframes=False, predict=False, deskew_passes=0)
+THESIS_ODOMETRY = OdometryConfig.for_matcher("thesis")
 """The thesis's odometry: each scan matched against the previous one, the search centred on zero
 motion, no in-scan motion compensation (what ``matcher="thesis"`` uses by default)."""
 
@@ -138,14 +139,9 @@ DEFAULT_CACHE_DIR = Path(__file__).resolve().parent.parent / "build" / "cache" /
 ERROR_COLUMNS = ("ex", "ey", "epos", "eheading")
 """Error columns of a trial's frame: metres, metres, metres (``hypot(ex, ey)``), radians."""
 
-_TRANSIT_S = 20.0
-_FILTERED_MATCHERS = ("thesis", "histogram")  # the matchers with the moving-average filter
+_FILTERED_MATCHERS = tuple(n for n, s in REGISTRY.items() if s.takes_filter)  # thesis, histogram
 _HASH_EXCLUDED = ("label", "replicate")  # columns only: they do not change the numbers
 _PACKAGE_DIR = Path(__file__).resolve().parent.parent
-
-
-def _trajectory_parts(name: str) -> list[str]:
-    return [part.strip().lower() for part in name.split("+")]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -227,14 +223,10 @@ class Trial:
 
         mode = str(self.mode).strip().lower()
         if mode not in ("2d", "3d"):
-            raise ValueError(f"Expected mode '2d' or '3d', got {self.mode!r}")
+            raise expected("Trial.mode", "one of '2d', '3d'", self.mode)
         put("mode", mode)
         if isinstance(self.scene, str):
-            if self.scene.strip().lower() not in BUILTIN_SCENES:
-                raise ValueError(
-                    f"unknown scene {self.scene!r}; built-in scenes: {', '.join(BUILTIN_SCENES)}"
-                )
-            put("scene", self.scene.strip().lower())
+            put("scene", scene_name(self.scene))
         elif isinstance(self.scene, Scene3D):
             if mode == "2d":
                 raise ValueError("a Scene3D needs mode='3d' (give the Scene2D for 2D runs)")
@@ -251,26 +243,20 @@ class Trial:
             sensor = self.sensor
         else:
             raise ValueError(f"Expected a sensor name or SensorModel, got {self.sensor!r}")
-        noise = _real(self.noise, "noise")
-        if noise < 0:
-            raise ValueError(f"Expected a range noise >= 0 in metres, got {self.noise!r}")
-        put("noise", noise)
-        rate = float(sensor.scan_rate) if self.rate is None else _real(self.rate, "rate")
+        put("noise", check_real(self.noise, "Trial.noise", low=0.0))
+        rate = float(sensor.scan_rate) if self.rate is None else check_real(self.rate, "Trial.rate")
         if not 0 < rate <= sensor.scan_rate + 1e-9:
-            raise ValueError(
-                f"Expected an update rate in (0, {sensor.scan_rate:g}] Hz for {sensor.name} "
-                f"(it scans at {sensor.scan_rate:g} Hz), got {self.rate!r}"
+            raise expected(
+                "Trial.rate",
+                f"an update rate in (0, {sensor.scan_rate:g}] Hz for {sensor.name} "
+                f"(it scans at {sensor.scan_rate:g} Hz)",
+                self.rate,
             )
         put("rate", rate)
         if self.duration is not None:
-            duration = _real(self.duration, "duration")
-            if duration <= 0:
-                raise ValueError(f"Expected a positive duration in seconds, got {self.duration!r}")
-            put("duration", duration)
+            put("duration", check_real(self.duration, "Trial.duration", low=0.0, low_open=True))
         if self.seed is not None:
-            if not isinstance(self.seed, numbers.Integral) or self.seed < 0:
-                raise ValueError(f"Expected a non-negative integer seed, got {self.seed!r}")
-            put("seed", int(self.seed))
+            put("seed", check_integer(self.seed, "Trial.seed", low=0))
         if self.level and mode != "3d":
             raise ValueError("level=True levels tilted scans: it needs mode='3d'")
         self._check_matcher()
@@ -278,22 +264,7 @@ class Trial:
     def _check_trajectory(self, mode: str) -> None:
         traj = self.trajectory
         if isinstance(traj, str):
-            parts = _trajectory_parts(traj)
-            for part in parts:
-                if part not in PROFILE_NAMES and part not in BUILTIN_TRAJECTORIES:
-                    known = ", ".join([*PROFILE_NAMES, *BUILTIN_TRAJECTORIES])
-                    raise ValueError(
-                        f"unknown trajectory {part!r} in {traj!r}; built-in trajectories: "
-                        f"{known} (join several with '+')"
-                    )
-            kinds = {part in PROFILE_NAMES for part in parts}
-            if len(kinds) > 1:
-                raise ValueError(f"cannot join quadrotor profiles and 2D trajectories in {traj!r}")
-            if mode == "3d" and kinds != {True}:
-                raise ValueError(
-                    f"mode='3d' needs a flight with an attitude (the profiles), got {traj!r}"
-                )
-            object.__setattr__(self, "trajectory", "+".join(parts))
+            object.__setattr__(self, "trajectory", trajectory_name(traj, mode))
         elif isinstance(traj, Flight | Trajectory3D):
             pass
         elif isinstance(traj, Trajectory2D):
@@ -316,7 +287,11 @@ class Trial:
         object.__setattr__(self, "matcher_settings", pairs)
         if "filter_setting" in dict(pairs):
             raise ValueError("give the filter as Trial.filter_setting, not in matcher_settings")
-        object.__setattr__(self, "filter_setting", check_filter_setting(self.filter_setting))
+        object.__setattr__(
+            self,
+            "filter_setting",
+            check_filter_setting(self.filter_setting, "Trial.filter_setting"),
+        )
         if name not in _FILTERED_MATCHERS and self.filter_setting:
             raise ValueError(f"matcher {name!r} takes no filter setting")
         if not name.startswith("icp"):  # building ICP would import Open3D
@@ -347,7 +322,7 @@ class Trial:
         """The odometry settings with the update rate."""
         base = self.odometry
         if base is None:
-            base = THESIS_ODOMETRY if self.matcher == "thesis" else OdometryConfig()
+            base = OdometryConfig.for_matcher(self.matcher)
         return dataclasses.replace(base, rate=self.rate)
 
     def sensor_model(self) -> SensorModel:
@@ -360,12 +335,6 @@ class Trial:
     @property
     def trajectory_name(self) -> str:
         return self.trajectory if isinstance(self.trajectory, str) else self.trajectory.name
-
-
-def _real(value, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
-        raise ValueError(f"Expected a finite number for {name}, got {value!r}")
-    return float(value)
 
 
 def grid(base: Trial | None = None, **axes) -> list[Trial]:
@@ -483,18 +452,6 @@ def trial_seeds(setting: Trial, n: int, root_seed: int, *, common_seeds: bool = 
 # --- one trial --------------------------------------------------------------------------------
 
 
-@functools.lru_cache(maxsize=16)
-def _named_trajectory(name: str):
-    parts = _trajectory_parts(name)
-    if parts[0] in PROFILE_NAMES:
-        segments = [builtin_profile(p).trajectory for p in parts]
-    else:
-        segments = [builtin_trajectory(p) for p in parts]
-    if len(segments) == 1:
-        return segments[0]
-    return concatenate_trajectories(segments, transit=_TRANSIT_S, name=name)
-
-
 def _truncated(traj, duration: float | None):
     if duration is None or traj.start + duration >= traj.end:
         return traj
@@ -510,15 +467,15 @@ def _simulate(trial: Trial, rng):
     sensor = trial.sensor_model()
     traj = trial.trajectory
     if isinstance(traj, str):
-        traj = _named_trajectory(traj)
+        traj = named_trajectory(traj)
     elif isinstance(traj, Flight):
         traj = traj.trajectory
     traj = _truncated(traj, trial.duration)
     if trial.mode == "3d":
         scene = trial.scene
         if isinstance(scene, str):
-            scene = builtin_scene_3d(scene)
-        elif isinstance(scene, Scene2D):
+            scene = resolve_scene(scene, files=False)
+        if isinstance(scene, Scene2D):
             scene = extrude(scene)
         run = simulate_run_3d(
             scene,
@@ -529,7 +486,7 @@ def _simulate(trial: Trial, rng):
             in_scan_motion=trial.in_scan_motion,
         )
         return run.scans, run.truth.to_2d(), traj
-    scene = builtin_scene(trial.scene) if isinstance(trial.scene, str) else trial.scene
+    scene = resolve_scene(trial.scene, files=False) if isinstance(trial.scene, str) else trial.scene
     planar = traj.to_2d() if isinstance(traj, Trajectory3D) else traj
     run = simulate_run(
         scene, planar, sensor, noise_sigma=trial.noise, rng=rng, in_scan_motion=trial.in_scan_motion
@@ -539,7 +496,7 @@ def _simulate(trial: Trial, rng):
 
 def _describe(trial: Trial) -> dict:
     odometry = trial.odometry_config()
-    default = THESIS_ODOMETRY if trial.matcher == "thesis" else OdometryConfig()
+    default = OdometryConfig.for_matcher(trial.matcher)
     changed = [
         f"{f.name}={getattr(odometry, f.name)!r}"
         for f in dataclasses.fields(OdometryConfig)

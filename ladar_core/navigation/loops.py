@@ -41,11 +41,11 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-import numbers
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
 
+from ..checks import check_integer_fields, check_real_fields, expected, is_real
 from ..frames import compose, inverse, relative, wrap_angle
 from ..matchers import make_matcher
 from ..matchers.base import Matcher, MotionPrior
@@ -150,14 +150,10 @@ class LoopClosureConfig:
     descriptor_max_range: float = 10.0
 
     def __post_init__(self):
-        for name in ("candidates", "rounds", "consistency_window", "descriptor_bins"):
-            value = getattr(self, name)
-            if not isinstance(value, numbers.Integral) or value < 1:
-                raise ValueError(f"{name} must be an integer of at least 1, got {value!r}")
-        if not isinstance(self.min_partners, numbers.Integral) or self.min_partners < 0:
-            raise ValueError(
-                f"min_partners must be a non-negative integer, got {self.min_partners!r}"
-            )
+        check_integer_fields(
+            self, ("candidates", "rounds", "consistency_window", "descriptor_bins"), low=1
+        )
+        check_integer_fields(self, ("min_partners",), low=0)
         positive = (
             "node_translation",
             "node_rotation_deg",
@@ -184,21 +180,18 @@ class LoopClosureConfig:
             "consistency_tolerance_per_metre",
             "consistency_tolerance_rotation_per_metre_deg",
         )
-        for name in positive:
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be positive and finite, got {value!r}")
-        for name in non_negative:
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value >= 0):
-                raise ValueError(f"{name} must be non-negative and finite, got {value!r}")
-        if not 0 < self.weak_step_share <= 1:
-            raise ValueError(f"weak_step_share must lie in (0, 1], got {self.weak_step_share!r}")
-        if not 0 <= self.min_quality <= 1:
-            raise ValueError(f"min_quality must lie in [0, 1], got {self.min_quality!r}")
-        scales = tuple(float(s) for s in self.robust_scales)
-        if not scales or not all(math.isfinite(s) and s > 0 for s in scales):
-            raise ValueError(f"robust_scales must be positive numbers, got {self.robust_scales!r}")
+        check_real_fields(self, positive, low=0.0, low_open=True)
+        check_real_fields(self, non_negative, low=0.0)
+        check_real_fields(self, ("weak_step_share",), low=0.0, high=1.0, low_open=True)
+        check_real_fields(self, ("min_quality",), low=0.0, high=1.0)
+        scales = self.robust_scales
+        if (
+            isinstance(scales, str)
+            or not isinstance(scales, Iterable)
+            or not tuple(scales)
+            or not all(is_real(scale) and scale > 0 for scale in tuple(scales))
+        ):
+            raise expected("LoopClosureConfig.robust_scales", "positive numbers", scales)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

@@ -9,9 +9,9 @@ ends.
 
 from __future__ import annotations
 
-import numbers
-
 import numpy as np
+
+from ..checks import check_integer
 
 __all__ = ["MAX_FILTER_SETTING", "check_filter_setting", "moving_average"]
 
@@ -19,8 +19,15 @@ MAX_FILTER_SETTING = 1000
 """Largest filter setting accepted, points (the thesis tried 0–20)."""
 
 
-def check_filter_setting(setting) -> int:
-    """A filter setting checked: a whole number of points in ``[0, MAX_FILTER_SETTING]``.
+def check_filter_setting(setting, name: str = "filter_setting") -> int:
+    """A filter setting checked: an integer number of points in ``[0, MAX_FILTER_SETTING]``
+    (:func:`ladar_core.checks.check_integer`).
+
+    Parameters
+    ----------
+    setting : object
+    name : str
+        ``<owner>.<field>`` for the message, e.g. ``"ThesisConfig.filter_setting"``.
 
     Returns
     -------
@@ -29,15 +36,9 @@ def check_filter_setting(setting) -> int:
     Raises
     ------
     ValueError
-        When ``setting`` is not a whole number (floats and booleans included) or is out of range.
+        When ``setting`` is not an integer (floats and booleans included) or is out of range.
     """
-    whole = isinstance(setting, numbers.Integral) and not isinstance(setting, bool)
-    if not (whole and 0 <= setting <= MAX_FILTER_SETTING):
-        raise ValueError(
-            f"Expected a filter_setting of 0 or more points (at most {MAX_FILTER_SETTING}), "
-            f"got {setting!r}"
-        )
-    return int(setting)
+    return check_integer(setting, name, low=0, high=MAX_FILTER_SETTING)
 
 
 def moving_average(points, setting: int, *, closed: bool) -> np.ndarray:
@@ -61,7 +62,7 @@ def moving_average(points, setting: int, *, closed: bool) -> np.ndarray:
     pts = np.asarray(points, dtype=float)
     if pts.ndim != 2 or pts.shape[1] != 2:
         raise ValueError(f"Expected points with shape (m, 2), got {pts.shape}")
-    setting = check_filter_setting(setting)
+    setting = check_filter_setting(setting, "moving_average.setting")
     m = pts.shape[0]
     if setting <= 1 or m == 0:
         return pts.copy()

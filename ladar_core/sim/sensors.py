@@ -25,6 +25,7 @@ import math
 
 import numpy as np
 
+from ..checks import check_real_fields
 from ..frames import TWO_PI
 
 __all__ = ["SENSORS", "SensorModel", "get_sensor"]
@@ -76,19 +77,14 @@ class SensorModel:
     description: str = ""
 
     def __post_init__(self):
-        checks = {
-            "field_of_view": 0 < self.field_of_view <= FULL_TURN + 1e-12,
-            "angular_resolution": 0 < self.angular_resolution <= self.field_of_view,
-            "max_range": self.max_range > 0,
-            "min_range": 0 <= self.min_range < self.max_range,
-            "scan_rate": self.scan_rate > 0,
-            "range_sigma": self.range_sigma >= 0,
-            "range_resolution": self.range_resolution >= 0,
-        }
-        for field, ok in checks.items():
-            value = getattr(self, field)
-            if not (ok and math.isfinite(value)):
-                raise ValueError(f"SensorModel {self.name!r}: invalid {field} = {value!r}")
+        check_real_fields(self, ("field_of_view",), low=0.0, high=FULL_TURN + 1e-12, low_open=True)
+        check_real_fields(
+            self, ("angular_resolution",), low=0.0, high=self.field_of_view, low_open=True
+        )
+        check_real_fields(self, ("max_range", "scan_rate"), low=0.0, low_open=True)
+        check_real_fields(self, ("min_range",), low=0.0, high=self.max_range, high_open=True)
+        check_real_fields(self, ("range_sigma", "range_resolution"), low=0.0)
+        check_real_fields(self, ("start_angle", "systematic_error"))
 
     @property
     def is_full_turn(self) -> bool:

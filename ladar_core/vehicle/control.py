@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from .params import _check_positive
+from ..checks import check_real_fields, expected, is_real
 
 __all__ = ["AttitudeController", "PositionController"]
 
@@ -54,16 +54,11 @@ class AttitudeController:
     max_tilt: float = math.radians(25.0)
 
     def __post_init__(self):
-        _check_positive(
-            "AttitudeController",
-            roll_pitch_frequency=self.roll_pitch_frequency,
-            roll_pitch_damping=self.roll_pitch_damping,
-            yaw_frequency=self.yaw_frequency,
-            yaw_damping=self.yaw_damping,
-        )
-        if not (math.isfinite(self.max_tilt) and 0 < self.max_tilt <= math.radians(60.0)):
-            raise ValueError(
-                f"Expected AttitudeController.max_tilt in (0, 60 deg], got {self.max_tilt!r} rad"
+        gains = ("roll_pitch_frequency", "roll_pitch_damping", "yaw_frequency", "yaw_damping")
+        check_real_fields(self, gains, low=0.0, low_open=True)
+        if not (is_real(self.max_tilt) and 0 < self.max_tilt <= math.radians(60.0)):
+            raise expected(
+                "AttitudeController.max_tilt", "an angle in (0, 60 deg] in radians", self.max_tilt
             )
 
     @property
@@ -111,12 +106,12 @@ class PositionController:
     max_vertical_acceleration: float = 2.0
 
     def __post_init__(self):
-        _check_positive(
-            "PositionController",
-            horizontal_frequency=self.horizontal_frequency,
-            horizontal_damping=self.horizontal_damping,
-            vertical_frequency=self.vertical_frequency,
-            vertical_damping=self.vertical_damping,
-            max_tilt=self.max_tilt,
-            max_vertical_acceleration=self.max_vertical_acceleration,
+        positive = (
+            "horizontal_frequency",
+            "horizontal_damping",
+            "vertical_frequency",
+            "vertical_damping",
+            "max_tilt",
+            "max_vertical_acceleration",
         )
+        check_real_fields(self, positive, low=0.0, low_open=True)

@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
+from ..checks import check_real
 from ..frames import nav_from_body_dcm
 from ..io.commands import stored_value
 from ..sim.scene import builtin_scene
@@ -39,7 +40,7 @@ from .dynamics import (
     hover_state,
     simulate_flight,
 )
-from .params import QuadrotorParams, _check_positive
+from .params import QuadrotorParams
 
 __all__ = [
     "PROFILE_DESIGN",
@@ -314,21 +315,21 @@ def reference_from_waypoints(
         raise ValueError(
             f"Expected stops among the interior waypoints 1..{len(pts) - 2}, got {stops}"
         )
-    _check_positive(
-        "reference_from_waypoints",
-        speed=speed,
-        acceleration=acceleration,
-        lateral_acceleration=lateral_acceleration,
-        corner_radius=corner_radius,
-        hover=hover,
-        rate=rate,
-    )
-    a_stop = acceleration if stop_acceleration is None else stop_acceleration
-    _check_positive("reference_from_waypoints", stop_acceleration=a_stop)
+    positive = {
+        "speed": speed,
+        "acceleration": acceleration,
+        "lateral_acceleration": lateral_acceleration,
+        "corner_radius": corner_radius,
+        "hover": hover,
+        "rate": rate,
+        "stop_acceleration": acceleration if stop_acceleration is None else stop_acceleration,
+    }
     if stops:
-        _check_positive("reference_from_waypoints", dwell=dwell)
-    if not (math.isfinite(smoothing) and smoothing >= 0):
-        raise ValueError(f"Expected a non-negative smoothing in seconds, got {smoothing!r}")
+        positive["dwell"] = dwell
+    for key, value in positive.items():
+        check_real(value, f"reference_from_waypoints.{key}", low=0.0, low_open=True)
+    a_stop = positive["stop_acceleration"]
+    check_real(smoothing, "reference_from_waypoints.smoothing", low=0.0)
     bounds = [0, *stops, len(pts) - 1]
     legs = []
     for j, (i0, i1) in enumerate(itertools.pairwise(bounds)):

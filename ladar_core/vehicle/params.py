@@ -11,16 +11,9 @@ import math
 
 import numpy as np
 
+from ..checks import check_real_fields, expected, is_real
+
 __all__ = ["QuadrotorParams"]
-
-
-def _check_positive(owner: str, **values) -> None:
-    """Raise ValueError naming ``owner.key`` unless every value (scalar or array) is positive
-    and finite (shared by the vehicle's configuration classes and functions)."""
-    for key, value in values.items():
-        for v in np.atleast_1d(np.asarray(value, dtype=float)):
-            if not (math.isfinite(v) and v > 0):
-                raise ValueError(f"Expected {owner}.{key} to be positive and finite, got {value!r}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -83,36 +76,38 @@ class QuadrotorParams:
     gravity: float = 9.81
 
     def __post_init__(self):
-        inertia = tuple(float(v) for v in np.asarray(self.inertia, dtype=float).reshape(-1))
-        if len(inertia) != 3:
-            raise ValueError(f"Expected inertia as (Ixx, Iyy, Izz), got {self.inertia!r}")
-        object.__setattr__(self, "inertia", inertia)
-        _check_positive(
-            "QuadrotorParams",
-            mass=self.mass,
-            inertia=inertia,
-            arm_length=self.arm_length,
-            thrust_coefficient=self.thrust_coefficient,
-            drag_torque_coefficient=self.drag_torque_coefficient,
-            rotor_speed_max=self.rotor_speed_max,
-            motor_time_constant=self.motor_time_constant,
-            gravity=self.gravity,
+        inertia = self.inertia
+        if isinstance(inertia, np.ndarray):
+            inertia = inertia.reshape(-1).tolist()
+        inertia = tuple(inertia) if isinstance(inertia, list | tuple) else ()
+        if len(inertia) != 3 or not all(is_real(v) and v > 0 for v in inertia):
+            raise expected(
+                "QuadrotorParams.inertia", "three positive numbers (Ixx, Iyy, Izz)", self.inertia
+            )
+        object.__setattr__(self, "inertia", tuple(float(v) for v in inertia))
+        positive = (
+            "mass",
+            "arm_length",
+            "thrust_coefficient",
+            "drag_torque_coefficient",
+            "rotor_speed_max",
+            "motor_time_constant",
+            "gravity",
         )
-        for key in (
+        check_real_fields(self, positive, low=0.0, low_open=True)
+        non_negative = (
             "rotor_speed_min",
             "linear_drag_xy",
             "linear_drag_z",
             "rotational_drag_xy",
             "rotational_drag_z",
-        ):
-            value = getattr(self, key)
-            if not (math.isfinite(value) and value >= 0):
-                raise ValueError(f"Expected QuadrotorParams.{key} >= 0, got {value!r}")
+        )
+        check_real_fields(self, non_negative, low=0.0)
         if not self.rotor_speed_min < self.hover_rotor_speed < self.rotor_speed_max:
-            raise ValueError(
-                f"Expected the hover rotor speed {self.hover_rotor_speed:.1f} rad/s between "
-                f"rotor_speed_min {self.rotor_speed_min} and rotor_speed_max "
-                f"{self.rotor_speed_max} rad/s"
+            raise expected(
+                "QuadrotorParams.(rotor_speed_min, rotor_speed_max)",
+                f"rad/s around the hover rotor speed {self.hover_rotor_speed:.1f} rad/s",
+                (self.rotor_speed_min, self.rotor_speed_max),
             )
 
     @property
