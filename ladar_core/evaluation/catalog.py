@@ -1,4 +1,4 @@
-"""Scenes and trajectories by name: the one resolver behind the ``ladar`` command and
+"""Scenes, trajectories and sensors by name: the one resolver behind the ``ladar`` command and
 :class:`~ladar_core.evaluation.experiments.Trial`.
 
 A scene is a built-in (:data:`ladar_core.sim.scene.BUILTIN_SCENES`: ``room100``, ``ant``,
@@ -7,8 +7,9 @@ A scene is a built-in (:data:`ladar_core.sim.scene.BUILTIN_SCENES`: ``room100``,
 (:data:`ladar_core.vehicle.PROFILE_NAMES`), several of one kind joined by ``+`` (flown one after
 the other, with :data:`TRANSIT` s transits where they do not join:
 :func:`ladar_core.sim.trajectory.concatenate`), or a ``t,x,y,yaw`` CSV file. Names are read
-without regard to case or surrounding spaces. Every lookup that fails raises ``ValueError``
-naming what is known.
+without regard to case or surrounding spaces. A sensor is a built-in model
+(:data:`ladar_core.sim.sensors.SENSORS`) or a sensor JSON file. Every lookup that fails raises
+``ValueError`` naming what is known.
 """
 
 from __future__ import annotations
@@ -19,9 +20,11 @@ from pathlib import Path
 import numpy as np
 
 from ..io.scene_json import read_scene
+from ..io.sensor_json import read_sensor
 from ..io.trajectory_csv import read_trajectory_csv
 from ..sim.scene import BUILTIN_SCENES, Scene2D, builtin_scene
 from ..sim.scene3d import Scene3D
+from ..sim.sensors import SENSORS, SensorModel, get_sensor
 from ..sim.trajectory import BUILTIN_TRAJECTORIES, Trajectory2D, Trajectory3D, builtin_trajectory
 from ..sim.trajectory import concatenate as concatenate_trajectories
 from ..vehicle import PROFILE_NAMES, builtin_profile
@@ -31,6 +34,7 @@ __all__ = [
     "TRANSIT",
     "named_trajectory",
     "resolve_scene",
+    "resolve_sensor",
     "resolve_trajectory",
     "scene_name",
     "trajectory_name",
@@ -86,6 +90,33 @@ def resolve_scene(spec: str, *, files: bool = True) -> Scene2D | Scene3D:
             f"scene {spec!r} is neither a built-in ({', '.join(BUILTIN_SCENES)}) nor a file"
         )
     return read_scene(path)
+
+
+def resolve_sensor(spec: str, *, files: bool = True) -> SensorModel:
+    """A built-in sensor model by name (``_`` and ``-`` alike), else (with ``files``) the model
+    of a sensor JSON file (:mod:`ladar_core.io.sensor_json`).
+
+    Raises
+    ------
+    ValueError
+        ``sensor ... is neither a built-in (...) nor a file``; without ``files``, ``unknown
+        sensor ...; known sensors: ...``.
+    FileFormatError
+        From :func:`ladar_core.io.sensor_json.read_sensor`, for a malformed file.
+    """
+    if spec.strip().lower().replace("_", "-") in SENSORS:
+        return get_sensor(spec)
+    if not files:
+        try:
+            get_sensor(spec)
+        except KeyError as exc:
+            raise ValueError(exc.args[0]) from None
+    path = Path(spec)
+    if not path.is_file():
+        raise ValueError(
+            f"sensor {spec!r} is neither a built-in ({', '.join(sorted(SENSORS))}) nor a file"
+        )
+    return read_sensor(path)
 
 
 def _parts(spec: str) -> list[str]:

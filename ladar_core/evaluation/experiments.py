@@ -110,7 +110,13 @@ from ..sim.sensors import SensorModel, get_sensor
 from ..sim.simulate import simulate_run, simulate_run_3d
 from ..sim.trajectory import Trajectory2D, Trajectory3D
 from ..vehicle import PROFILE_NAMES, Flight, profile_file
-from .catalog import named_trajectory, resolve_scene, scene_name, trajectory_name
+from .catalog import (
+    named_trajectory,
+    resolve_scene,
+    resolve_sensor,
+    scene_name,
+    trajectory_name,
+)
 from .metrics import run_errors
 
 __all__ = [
@@ -234,10 +240,7 @@ class Trial:
             raise ValueError(f"Expected a scene name, Scene2D or Scene3D, got {self.scene!r}")
         self._check_trajectory(mode)
         if isinstance(self.sensor, str):
-            try:
-                sensor = get_sensor(self.sensor)
-            except KeyError as exc:
-                raise ValueError(exc.args[0]) from None
+            sensor = resolve_sensor(self.sensor, files=False)
             put("sensor", sensor.name)
         elif isinstance(self.sensor, SensorModel):
             sensor = self.sensor
