@@ -206,8 +206,8 @@ print(f"{scan_ref.n_valid} and {scan_cur.n_valid} valid returns of {len(scan_ref
 thesis15 = ThesisHistogramMatcher(filter_setting=15)
 r15 = thesis15.match(scan_ref, scan_cur)
 d = r15.diagnostics
-angle_bin = math.degrees(d["angle_bin"])
-h1, h2 = d["angle_histograms"]
+angle_bin = math.degrees(d.angle_bin)
+h1, h2 = d.angle_histograms
 fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), width_ratios=[1.3, 1, 1])
 bins_deg = (np.arange(h1.size) + 0.5) * angle_bin
 axes[0].plot(bins_deg, h1, color="tab:blue", linewidth=0.7, label="scan 1")
@@ -216,7 +216,7 @@ axes[0].set_xlabel("segment angle (deg)")
 axes[0].set_ylabel("points per 0.1° bin")
 axes[0].set_title("step 1: angle histograms (filter 15)")
 axes[0].legend(loc="lower right", fontsize=8)
-shift, curve = centred_correlation(d["rotation_correlation"], angle_bin)
+shift, curve = centred_correlation(d.rotation_correlation, angle_bin)
 axes[1].plot(shift, curve, color="k", linewidth=0.8)
 axes[1].axvline(math.degrees(r15.pose[2]), color="tab:red", linestyle="--", label="θ found")
 axes[1].set_xlim(-180, 180)
@@ -224,12 +224,12 @@ axes[1].set_xlabel("rotation of scan 2 (deg)")
 axes[1].set_ylabel("correlation (points²)")
 axes[1].set_title(f"step 2: θ = {math.degrees(r15.pose[2]):.1f}°")
 axes[1].legend(loc="upper right", fontsize=8)
-folded = d["folded_histogram"]
+folded = d.folded_histogram
 axes[2].plot((np.arange(folded.size) + 0.5) * angle_bin, folded, color="tab:blue", linewidth=0.8)
-axes[2].axvline(math.degrees(d["alpha"]) % 90, color="tab:red", linestyle="--", label="α")
+axes[2].axvline(math.degrees(d.alpha) % 90, color="tab:red", linestyle="--", label="α")
 axes[2].set_xlabel("segment angle modulo 90° (deg)")
 axes[2].set_ylabel("points per 0.1° bin")
-axes[2].set_title(f"step 3: α = {math.degrees(d['alpha']):.2f}°")
+axes[2].set_title(f"step 3: α = {math.degrees(d.alpha):.2f}°")
 axes[2].legend(loc="upper right", fontsize=8)
 fig.suptitle("Steps 1–3 on the pair: angle histograms, their correlation, the main direction")
 plt.show()
@@ -244,8 +244,8 @@ plt.show()
 # ### Steps 4–5 and 10: the scans rotated and matched (Fig 3.9)
 
 # %%
-q1, q2 = d["aligned_points"]
-t_aligned = d["aligned_translation"]
+q1, q2 = d.aligned_points
+t_aligned = d.aligned_translation
 theta = r15.pose[2]
 raw1, raw2 = scan_ref.points(), scan_cur.points()
 panels = [
@@ -282,9 +282,9 @@ plt.show()
 
 # %%
 fig, axes = plt.subplots(2, 2, figsize=(12, 6.5))
-truth_aligned = rotation_2d(-d["alpha"]) @ truth[:2]
+truth_aligned = rotation_2d(-d.alpha) @ truth[:2]
 for row, (label, true_shift) in enumerate(zip("xy", truth_aligned, strict=True)):
-    hr, hc = d[f"{label}_histograms"]
+    hr, hc = getattr(d, f"{label}_histograms")
     positions = np.arange(hr.size)  # 1 cm bins over the 4 m window
     ax = axes[row, 0]
     ax.plot(positions, hr, color="tab:blue", linewidth=0.7, label="scan 1")
@@ -294,7 +294,7 @@ for row, (label, true_shift) in enumerate(zip("xy", truth_aligned, strict=True))
     ax.set_title(f"step {6 + 2 * row}: {label} histograms")
     ax.legend(loc="lower right", fontsize=8)
     ax = axes[row, 1]
-    shift, curve = centred_correlation(d[f"{label}_correlation"], 1.0)
+    shift, curve = centred_correlation(getattr(d, f"{label}_correlation"), 1.0)
     ax.plot(shift, curve, color="k", linewidth=0.8)
     ax.axvline(100 * t_aligned[row], color="tab:red", linestyle="--", label="found")
     ax.axvline(100 * true_shift, color="tab:green", linestyle=":", label="truth")
@@ -306,7 +306,7 @@ fig.suptitle("Steps 6–9: distance histograms modulo the 4 m window and their c
 fig.tight_layout()
 plt.show()
 print(
-    f"aligned frame (after the rotation by α = {math.degrees(d['alpha']):.2f}°): "
+    f"aligned frame (after the rotation by α = {math.degrees(d.alpha):.2f}°): "
     f"Δx = {100 * t_aligned[0]:.0f} cm, Δy = {100 * t_aligned[1]:.0f} cm; "
     f"truth there ({100 * truth_aligned[0]:.1f}, {100 * truth_aligned[1]:.1f}) cm"
 )
@@ -337,7 +337,7 @@ pair_results = {key: m.match(scan_ref, scan_cur) for key, m in pair_matchers.ite
 rows = [["truth", 100 * truth[0], 100 * truth[1], math.degrees(truth[2]), 0.0, 0.0, 0.0, True]]
 results["pair"] = {
     "truth": truth,
-    "thesis_f15_alpha_deg": math.degrees(d["alpha"]),
+    "thesis_f15_alpha_deg": math.degrees(d.alpha),
     "thesis_f15_aligned_translation_cm": 100 * t_aligned,
     "truth_aligned_cm": 100 * truth_aligned,
     "methods": {},
@@ -391,7 +391,7 @@ pair_table.round(2)
 fig, ax = plt.subplots(figsize=(8, 4))
 for key, colour in {"thesis_f0": "0.5", "thesis_f15": "tab:blue", "improved": "tab:green"}.items():
     shift, curve = centred_correlation(
-        pair_results[key].diagnostics["rotation_correlation"], angle_bin
+        pair_results[key].diagnostics.rotation_correlation, angle_bin
     )
     ax.plot(shift, curve / curve.max(), color=colour, linewidth=0.9, label=LABELS[key])
 ax.axvline(math.degrees(truth[2]), color="tab:red", linestyle=":", label="truth −4.1°")
@@ -681,7 +681,7 @@ fig, axes = plt.subplots(1, 2, figsize=(12, 4))
 example = pitfall_examples.get(("square", "thesis_f15", "rotation_90k"))
 ax = axes[0]
 if example is not None:
-    shift, curve = centred_correlation(example.diagnostics["rotation_correlation"], angle_bin)
+    shift, curve = centred_correlation(example.diagnostics.rotation_correlation, angle_bin)
     ax.plot(shift, curve, color="k", linewidth=0.8, label="thesis-exact correlation")
     ax.axvline(math.degrees(example.pose[2]), color="tab:red", linestyle="--", label="its pick")
 ax.axvspan(-30, 30, color="tab:green", alpha=0.15, label="improved: ±30° window")
@@ -693,9 +693,9 @@ ax.legend(loc="upper right", fontsize=8)
 example = pitfall_examples.get(("narrow", "thesis_f15", "translation_2m"))
 ax = axes[1]
 if example is not None:
-    alias_axis = int(np.argmax(np.abs(example.diagnostics["aligned_translation"])))
+    alias_axis = int(np.argmax(np.abs(example.diagnostics.aligned_translation)))
     label = "xy"[alias_axis]
-    shift, curve = centred_correlation(example.diagnostics[f"{label}_correlation"], 1.0)
+    shift, curve = centred_correlation(getattr(example.diagnostics, f"{label}_correlation"), 1.0)
     periodic = np.concatenate([shift - 400, shift, shift + 400])  # the curve repeats every 4 m
     ax.plot(
         periodic,
@@ -705,7 +705,7 @@ if example is not None:
         label=f"thesis-exact {label} correlation",
     )
     ax.axvline(
-        100 * example.diagnostics["aligned_translation"][alias_axis],
+        100 * example.diagnostics.aligned_translation[alias_axis],
         color="tab:red",
         linestyle="--",
         label="its pick",

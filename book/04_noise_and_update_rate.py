@@ -506,7 +506,7 @@ for t0 in hall_times:
     a = simulate_scan(ant, ld_oem, first, noise_sigma=0.02, rng=rng)
     b = simulate_scan(ant, ld_oem, second, noise_sigma=0.02, rng=rng)
     m = matcher10.match(a, b)
-    curve = m.diagnostics["rotation_correlation"]
+    curve = m.diagnostics.rotation_correlation
     n = curve.size
     true_bin = round(math.degrees(wrap_angle(second[2] - first[2])) / 0.1) % n
     near = (true_bin + np.arange(-10, 11)) % n  # within 1 deg of the true turn

@@ -182,7 +182,7 @@ def flag_stats(od, run):
         "held_speed_median_mps": float(np.median(speed[held])) if held.any() else math.nan,
         "held_speed_spread_mps": float(np.std(speed[held])) if held.any() else math.nan,
         "unusable": od.n_unusable,
-        "unusable_reasons": dict(od.reasons),
+        "unusable_failures": {code.value: n for code, n in od.failures.most_common()},
     }
 
 
@@ -272,20 +272,20 @@ def peak_shape(curve, bin_width, away):
 
 
 d = pair_thesis.diagnostics
-angle_bin = math.degrees(d["angle_bin"])
-shifts_deg, rotation = centred_correlation(d["rotation_correlation"], angle_bin)
+angle_bin = math.degrees(d.angle_bin)
+shifts_deg, rotation = centred_correlation(d.rotation_correlation, angle_bin)
 twin = rotation[np.abs(shifts_deg) > 170].max() / rotation.max()
 shape = {
-    "rotation": peak_shape(d["rotation_correlation"], angle_bin, 10.0),
-    "along": peak_shape(d["x_correlation"], 1.0, 10.0),
-    "across": peak_shape(d["y_correlation"], 1.0, 10.0),
+    "rotation": peak_shape(d.rotation_correlation, angle_bin, 10.0),
+    "along": peak_shape(d.x_correlation, 1.0, 10.0),
+    "across": peak_shape(d.y_correlation, 1.0, 10.0),
 }
 sigma_pair = np.sqrt(np.diag(pair_improved.covariance))
 results["pair"] = {
     "truth": motion_pair,
     "noise_draw": pair_draw,
     "thesis_pose": pair_thesis.pose,
-    "alpha_deg": math.degrees(d["alpha"]),
+    "alpha_deg": math.degrees(d.alpha),
     "rotation_half_width_deg": shape["rotation"][0],
     "rotation_twin_ratio": twin,
     "along_contrast": shape["along"][1],
@@ -298,11 +298,11 @@ results["pair"] = {
     "improved_degenerate": [pair_improved.degenerate_x, pair_improved.degenerate_y],
     "improved_sigma_mm": 1000 * sigma_pair[:2],
     "improved_support": {
-        "along": pair_improved.diagnostics["u_support"],
-        "across": pair_improved.diagnostics["v_support"],
+        "along": pair_improved.diagnostics.u_support,
+        "across": pair_improved.diagnostics.v_support,
     },
 }
-truth_aligned = 100 * rotation_2d(-d["alpha"]) @ motion_pair[:2]
+truth_aligned = 100 * rotation_2d(-d.alpha) @ motion_pair[:2]
 pd.DataFrame(
     {
         "correlation": ["rotation (Fig 4.23)", "along, x (Fig 4.24)", "across, y (Fig 4.25)"],
@@ -315,8 +315,8 @@ pd.DataFrame(
         "best rival (10° or 10 cm away) / peak": [round(shape[k][2], 3) for k in shape],
         "thesis-exact found": [
             f"{math.degrees(pair_thesis.pose[2]):.1f}°",
-            f"{100 * d['aligned_translation'][0]:.0f} cm",
-            f"{100 * d['aligned_translation'][1]:.0f} cm",
+            f"{100 * d.aligned_translation[0]:.0f} cm",
+            f"{100 * d.aligned_translation[1]:.0f} cm",
         ],
         "truth": [
             f"{math.degrees(motion_pair[2]):.1f}°",
@@ -345,13 +345,13 @@ pd.DataFrame(
 pd.DataFrame(
     {
         "along the hallway (body x)": [
-            f"{pair_improved.diagnostics['u_support']:.1f}",
+            f"{pair_improved.diagnostics.u_support:.1f}",
             pair_improved.degenerate_x,
             "∞" if not np.isfinite(sigma_pair[0]) else f"{1000 * sigma_pair[0]:.2f}",
             f"{100 * pair_improved.pose[0]:.1f}",
         ],
         "across it (body y)": [
-            f"{pair_improved.diagnostics['v_support']:.1f}",
+            f"{pair_improved.diagnostics.v_support:.1f}",
             pair_improved.degenerate_y,
             "∞" if not np.isfinite(sigma_pair[1]) else f"{1000 * sigma_pair[1]:.2f}",
             f"{100 * pair_improved.pose[1]:.2f}",
@@ -542,7 +542,16 @@ usable = np.array([r.usable for r in used])
 flag_x = np.array([r.usable and r.degenerate_x for r in used])
 flag_y = np.array([r.usable and r.degenerate_y for r in used])
 sigma = np.array([np.sqrt(np.diag(r.covariance))[:2] if r.usable else [np.nan] * 2 for r in used])
-support = np.array([r.diagnostics.get("u_support", np.nan) for r in used])
+
+
+def u_support(result):
+    """The weight of walls across the main direction behind a match (NaN for a match that
+    stopped before the translation step)."""
+    d = result.diagnostics
+    return np.nan if d is None or d.u_support is None else d.u_support
+
+
+support = np.array([u_support(r) for r in used])
 speed = np.hypot(*np.diff(od.poses[:, :2], axis=0).T) / np.diff(od.times)
 true_speed = np.hypot(*np.diff(truth[:, :2], axis=0).T) / np.diff(od.times)
 

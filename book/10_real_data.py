@@ -328,7 +328,7 @@ def timed_run(name: str, key: str, rate: float | None = None) -> dict:
     seconds = time.perf_counter() - started
     cpu = time.process_time() - cpu_started
     matches = tuple(
-        None if m is None else dataclasses.replace(m, diagnostics={}) for m in result.results
+        None if m is None else dataclasses.replace(m, diagnostics=None) for m in result.results
     )
     result = dataclasses.replace(result, results=matches)
     return {"result": result, "seconds": seconds, "cpu_seconds": cpu}

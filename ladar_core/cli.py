@@ -310,11 +310,12 @@ def _cmd_odometry(args) -> int:
             after = f"after loop closure ({closure.n_loops} loops kept)"
             panels = [("before loop closure", odometry_poses), (after, poses)]
         _write_map(args.map, scans, panels, f"{args.log.name}: {args.method}")
-    reasons = ", ".join(f"{n} x {why}" for why, n in result.reasons.most_common(3))
+    # The commonest kinds of failure, by code: "2 x refinement-not-converged".
+    failures = ", ".join(f"{n} x {code.value}" for code, n in result.failures.most_common(3))
     _say(
         f"{len(scans)} scans, {len(result.indices)} matched with {args.method} in "
         f"{elapsed:.1f} s ({len(result.indices) / max(elapsed, 1e-9):.0f} scans/s); "
-        f"{result.n_unusable} unusable{f' ({reasons})' if reasons else ''}, "
+        f"{result.n_unusable} unusable{f' ({failures})' if failures else ''}, "
         f"{result.n_degenerate} degenerate, {int(result.revisited.sum())} revisits; "
         f"wrote {args.output}"
     )

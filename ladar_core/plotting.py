@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from .frames import rotation_2d, transform_points, wrap_angle
+from .matchers.diagnostics import HistogramDiagnostics, ThesisDiagnostics
 from .scan import Scan
 from .sim.scene import Scene2D
 
@@ -303,6 +304,13 @@ def plot_thesis_match(
     Returns
     -------
     numpy.ndarray of matplotlib.axes.Axes, shape (3, 2)
+
+    Raises
+    ------
+    ValueError
+        When ``result`` has no :class:`~ladar_core.matchers.ThesisDiagnostics`, or ``overlay``
+        (if given) diagnostics that are not :class:`~ladar_core.matchers.HistogramDiagnostics`
+        (an overlay that failed before the matcher's work, with none, draws nothing).
     """
     if axes is None:
         import matplotlib.pyplot as plt
@@ -310,18 +318,23 @@ def plot_thesis_match(
         _, axes = plt.subplots(3, 2, figsize=(12, 9), width_ratios=[1.2, 1])
     axes = np.asarray(axes).reshape(3, 2)
     d = result.diagnostics
-    if "angle_histograms" not in d:
+    if not isinstance(d, ThesisDiagnostics):
         raise ValueError(
-            "Expected a thesis-exact match (diagnostics with 'angle_histograms'), got keys "
-            f"{sorted(d)}"
+            f"Expected a thesis-exact match (ThesisDiagnostics), got diagnostics {type(d).__name__}"
         )
-    angle_bin = math.degrees(d["angle_bin"])
-    other = overlay.diagnostics if overlay is not None else {}
-    alpha = d.get("alpha")
+    angle_bin = math.degrees(d.angle_bin)
+    other = None if overlay is None else overlay.diagnostics
+    if other is not None and not isinstance(other, HistogramDiagnostics):
+        raise ValueError(
+            "Expected an overlay from the histogram matcher (HistogramDiagnostics), got "
+            f"diagnostics {type(other).__name__}"
+        )
+    alpha = d.alpha
     same_axes = (
         alpha is not None
-        and "alpha" in other
-        and abs(wrap_angle(other["alpha"] - alpha)) < math.radians(5.0)
+        and other is not None
+        and other.alpha is not None
+        and abs(wrap_angle(other.alpha - alpha)) < math.radians(5.0)
     )
     truth = None if truth is None else np.asarray(truth, dtype=float)
     truth_aligned = None
@@ -335,23 +348,23 @@ def plot_thesis_match(
             ax.axvline(true, color="tab:green", linestyle=":", linewidth=1.5, label="truth")
         ax.legend(loc="upper right", fontsize=7)
 
-    h1, h2 = d["angle_histograms"]
+    h1, h2 = d.angle_histograms
     plot_histogram_pair(
         h1, h2, angle_bin, axes[0, 0], xlabel="segment angle (deg)", ylabel="points per bin"
     )
     axes[0, 0].set_title(f"angle histograms ({h1.size} bins of {angle_bin:g}°)")
     axes[0, 0].legend(loc="lower right", fontsize=7)
     ax = axes[0, 1]
-    plot_correlation(d["rotation_correlation"], angle_bin, ax, label="thesis-exact")
-    if "rotation_correlation" in other:
+    plot_correlation(d.rotation_correlation, angle_bin, ax, label="thesis-exact")
+    if other is not None:
         plot_correlation(
-            other["rotation_correlation"],
-            math.degrees(other["angle_bin"]),
+            other.rotation_correlation,
+            math.degrees(other.angle_bin),
             ax,
             color="tab:green",
             label=overlay_label,
         )
-    theta = d.get("theta")
+    theta = d.theta
     marks(
         ax,
         None if theta is None else math.degrees(theta),
@@ -367,12 +380,13 @@ def plot_thesis_match(
         ax_h, ax_c = axes[row]
         for ax in (ax_h, ax_c):
             ax.set_title("")
-        if f"{label}_histograms" not in d:
+        histograms = getattr(d, f"{label}_histograms")
+        if histograms is None:
             for ax in (ax_h, ax_c):
                 ax.text(0.5, 0.5, "step not reached", ha="center", transform=ax.transAxes)
             ax_h.set_title(f"{label} histograms: {result.reason}")
             continue
-        hr, hc = d[f"{label}_histograms"]
+        hr, hc = histograms
         plot_histogram_pair(
             hr,
             hc,
@@ -384,10 +398,10 @@ def plot_thesis_match(
         ax_h.set_title(f"{label} histograms (bins of {100 * distance_bin:g} cm)")
         ax_h.legend(loc="lower right", fontsize=7)
         plot_correlation(
-            d[f"{label}_correlation"], 100.0 * distance_bin, ax_c, label="thesis-exact"
+            getattr(d, f"{label}_correlation"), 100.0 * distance_bin, ax_c, label="thesis-exact"
         )
-        if same_axes and f"{other_label}_correlation" in other:
-            curve = other[f"{other_label}_correlation"]
+        curve = getattr(other, f"{other_label}_correlation") if same_axes else None
+        if curve is not None:
             plot_correlation(
                 curve,
                 100.0 * hr.size * distance_bin / curve.size,
@@ -395,7 +409,7 @@ def plot_thesis_match(
                 color="tab:green",
                 label=overlay_label,
             )
-        aligned = d.get("aligned_translation")
+        aligned = d.aligned_translation
         found = None if aligned is None else 100.0 * aligned[row - 1]
         marks(ax_c, found, None if truth_aligned is None else truth_aligned[row - 1])
         ax_c.set_xlim(-translation_xlim_cm, translation_xlim_cm)

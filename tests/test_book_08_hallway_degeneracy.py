@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import pytest
 
+from ladar_core.matchers import MatchFailure
+
 THESIS = ("thesis_f10", "thesis_f15")
 
 
@@ -84,7 +86,9 @@ def test_improved_flags_and_extrapolates(results):
     # While flagged the odometry carries one speed (the constant-velocity prediction).
     assert 0.5 < flags["held_speed_median_mps"] < 1.6
     assert flags["held_speed_spread_mps"] < 0.3
-    assert flags["unusable"] == sum(flags["unusable_reasons"].values())
+    assert flags["unusable"] == sum(flags["unusable_failures"].values())
+    # Counted by kind of failure, named by the codes' short names.
+    assert set(flags["unusable_failures"]) <= {code.value for code in MatchFailure}
 
 
 @pytest.mark.notebook

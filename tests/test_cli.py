@@ -13,7 +13,15 @@ import pytest
 
 from ladar_core.cli import main
 from ladar_core.frames import relative
-from ladar_core.io import read_carmen, read_tum, write_scene, write_trajectory_csv, write_tum
+from ladar_core.io import (
+    read_carmen,
+    read_tum,
+    write_carmen,
+    write_scene,
+    write_trajectory_csv,
+    write_tum,
+)
+from ladar_core.scan import ScanSequence
 from ladar_core.sim.scene import builtin_scene
 from ladar_core.sim.scene3d import builtin_scene_3d
 from ladar_core.sim.trajectory import trajectory_from_waypoints
@@ -435,3 +443,15 @@ def test_odometry_with_a_setting_its_matcher_does_not_take_exits_2(
     assert message in result.stderr
     assert "Traceback" not in result.stderr
     assert not (tmp_path / "out.tum").exists()
+
+
+def test_odometry_summary_counts_unusable_matches_by_kind_of_failure(tmp_path):
+    sim, log = tmp_path / "sim.clf", tmp_path / "blanked.clf"
+    assert _simulate("--scene", "ant", "--trajectory", "ant-hover", "--rate", "2", "-o", sim) == 0
+    scans = list(read_carmen(sim).scans)
+    for k in (3, 4):  # no return at all: fewer valid returns than any matcher needs
+        scans[k] = scans[k].with_ranges(np.full(len(scans[k]), np.nan))
+    write_carmen(log, ScanSequence(scans))
+    result = _ladar("odometry", log, "-o", tmp_path / "out.tum", "--method", "histogram")
+    assert result.returncode == 0, result.stderr
+    assert "2 unusable (2 x too-few-points)," in result.stderr

@@ -56,7 +56,7 @@ def _drifted_run(corners, turn_bias_deg, seed):
         keyframe=np.ones(n, bool),
         revisited=np.zeros(n, bool),
         results=(None,) * n,
-        reasons=collections.Counter(),
+        failures=collections.Counter(),
     )
     return scans, result, relative(true[0], true)
 
@@ -230,11 +230,14 @@ def test_a_simulated_loop_of_a_spinning_scanner_is_closed_on_deskewed_scans():
 
 
 def test_steps_the_odometry_was_unsure_of_are_weak_where_it_was():
-    from ladar_core.matchers.base import MatchResult
+    from ladar_core.matchers.base import MatchFailure, MatchResult
     from ladar_core.navigation.loops import _weak_axes
 
     def match(usable=True, along_x=False, along_y=False):
-        return MatchResult(np.zeros(3), usable, degenerate_x=along_x, degenerate_y=along_y)
+        failure = None if usable else MatchFailure.NOT_CONVERGED
+        return MatchResult(
+            np.zeros(3), usable, degenerate_x=along_x, degenerate_y=along_y, failure=failure
+        )
 
     results = (None, match(), match(along_x=True), match(), match(usable=False), match(), match())
     n = len(results)
@@ -246,7 +249,7 @@ def test_steps_the_odometry_was_unsure_of_are_weak_where_it_was():
         keyframe=np.ones(n, bool),
         revisited=np.zeros(n, bool),
         results=results,
-        reasons=collections.Counter(),
+        failures=collections.Counter(),
     )
     weak = _weak_axes(odometry, np.array([0, 1, 3, 5, 6]))
     # steps 0->1, 1->3 (scan 2 degenerate along x), 3->5 (scan 4 unusable), 5->6

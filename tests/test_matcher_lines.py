@@ -13,7 +13,7 @@ import pytest
 from ladar_core.cli import main
 from ladar_core.frames import compose, relative, wrap_angle
 from ladar_core.io import read_tum
-from ladar_core.matchers import MATCHERS, LineMatcher, MotionPrior, make_matcher
+from ladar_core.matchers import MATCHERS, LineMatcher, MatchFailure, MotionPrior, make_matcher
 from ladar_core.navigation.odometry import OdometryConfig, run_odometry
 from ladar_core.scan import Scan
 from ladar_core.sim.scene import Scene2D, builtin_scene
@@ -183,18 +183,18 @@ def test_a_mounted_scanner_gives_the_vehicles_motion():
 
 
 @pytest.mark.parametrize(
-    "case, reason",
+    "case, reason, code",
     [
-        ("all invalid", "valid returns"),
-        ("a handful of points", "valid returns"),
-        ("one wall", "1 lines"),
-        ("clutter", "0 lines"),
-        ("collinear clutter", "lines"),
-        ("mostly nan and inf", "lines"),
-        ("not a scan", "not a Scan"),
+        ("all invalid", "valid returns", MatchFailure.TOO_FEW_POINTS),
+        ("a handful of points", "valid returns", MatchFailure.TOO_FEW_POINTS),
+        ("one wall", "1 lines", MatchFailure.TOO_FEW_LINES),
+        ("clutter", "0 lines", MatchFailure.TOO_FEW_LINES),
+        ("collinear clutter", "lines", MatchFailure.TOO_FEW_LINES),
+        ("mostly nan and inf", "lines", MatchFailure.TOO_FEW_LINES),
+        ("not a scan", "not a Scan", MatchFailure.NOT_A_SCAN),
     ],
 )
-def test_bad_input_gives_an_unusable_match_with_its_reason(case, reason):
+def test_bad_input_gives_an_unusable_match_with_its_reason(case, reason, code):
     rng = np.random.default_rng(9)
     angles = LD_OEM.beam_angles()
     good = simulate_scan(ANT, LD_OEM, [4.0, 11.0, 0.2], noise_sigma=0.02, rng=rng)
@@ -223,6 +223,7 @@ def test_bad_input_gives_an_unusable_match_with_its_reason(case, reason):
     result = make_matcher("lines").match(bad, good)
     assert not result.usable
     assert reason in result.reason
+    assert result.failure is code
     assert np.all(np.isnan(result.pose))
 
 

@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from ladar_core.frames import compose, relative, wrap_angle
 from ladar_core.matchers import (
     HistogramMatcher,
+    MatchFailure,
     MotionPrior,
     ThesisHistogramMatcher,
     make_matcher,
@@ -97,6 +98,7 @@ def test_thesis_matcher_is_within_one_bin_on_noise_free_random_rooms(room, start
     result = ThesisHistogramMatcher().match(reference, current)
     if not result.usable:
         assert "equal maxima" in result.reason
+        assert result.failure in (MatchFailure.TIED_ROTATION, MatchFailure.TIED_TRANSLATION)
         return
     error = result.pose - step
     assert math.degrees(abs(wrap_angle(error[2]))) <= 0.1 + 1e-9
@@ -122,9 +124,9 @@ def test_thesis_matcher_on_a_hand_computed_example():
     result = ThesisHistogramMatcher().match(scan_of(points), scan_of(moved))
     assert result.usable, result.reason
     alpha = math.radians(0.05)
-    assert result.diagnostics["theta"] == 0.0
-    assert result.diagnostics["alpha"] == pytest.approx(alpha)
-    np.testing.assert_allclose(result.diagnostics["aligned_translation"], [0.50, 0.25], atol=1e-12)
+    assert result.diagnostics.theta == 0.0
+    assert result.diagnostics.alpha == pytest.approx(alpha)
+    np.testing.assert_allclose(result.diagnostics.aligned_translation, [0.50, 0.25], atol=1e-12)
     expected = [
         0.5 * math.cos(alpha) - 0.25 * math.sin(alpha),
         0.5 * math.sin(alpha) + 0.25 * math.cos(alpha),
@@ -140,7 +142,11 @@ def test_thesis_matcher_reports_ties_as_unusable():
     scan = Scan(ranges=np.hypot(2.0, y), angles=np.arctan2(y, 2.0))
     result = ThesisHistogramMatcher().match(scan, scan)
     assert not result.usable
+    assert result.failure is MatchFailure.TIED_TRANSLATION
     assert result.reason == "the y correlation has 400 equal maxima"
+    # The steps it reached are in the diagnostics, the translation it did not find is not.
+    assert result.diagnostics.y_correlation.shape == (400,)
+    assert result.diagnostics.aligned_translation is None
 
 
 def test_thesis_matcher_half_turn_in_a_hallway_and_the_rotation_bound():
@@ -268,6 +274,7 @@ def test_bad_scans_give_unusable_results_with_a_reason(name, case, make):
         result = matcher.match(reference, current)
         assert not result.usable, case
         assert result.reason
+        assert result.failure is MatchFailure.TOO_FEW_POINTS
         assert np.all(np.isnan(result.pose))
 
 
@@ -281,7 +288,10 @@ def test_mismatched_geometry_is_answered_not_raised(name):
     if name == "histogram":
         assert result.usable
         assert _errors(result, relative((3.0, 5.0, 0.2), (3.05, 5.0, 0.2)))[0] < 0.01
-    assert not make_matcher(name).match(wide, "not a scan").usable
+    not_a_scan = make_matcher(name).match(wide, "not a scan")
+    assert not not_a_scan.usable
+    assert not_a_scan.failure is MatchFailure.NOT_A_SCAN
+    assert not_a_scan.diagnostics is None
 
 
 def test_icp_baselines_recover_a_small_motion():

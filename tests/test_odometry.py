@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import math
 
@@ -9,7 +10,7 @@ import numpy as np
 import pytest
 
 from ladar_core.frames import compose, relative, transform_points, wrap_angle
-from ladar_core.matchers import HistogramMatcher, MatchResult, ThesisHistogramMatcher
+from ladar_core.matchers import HistogramMatcher, MatchFailure, MatchResult, ThesisHistogramMatcher
 from ladar_core.navigation.odometry import OdometryConfig, run_odometry, select_scans
 from ladar_core.prep.deskew import deskew, pose_after
 from ladar_core.scan import ScanSequence
@@ -99,8 +100,9 @@ def test_unusable_matches_are_skipped_counted_and_bridged():
     result = run_odometry(ScanSequence(scans), HistogramMatcher())
     np.testing.assert_array_equal(np.flatnonzero(~result.usable), [10, 11])
     assert result.n_unusable == 2
-    assert sum(result.reasons.values()) == 2
-    assert "valid returns" in next(iter(result.reasons))
+    # Counted by kind of failure; the words, with the numbers, stay with each match.
+    assert result.failures == collections.Counter({MatchFailure.TOO_FEW_POINTS: 2})
+    assert "valid returns" in result.results[10].reason
     position, _ = _final_error(result, run)
     assert position < 0.02
 
@@ -182,7 +184,7 @@ class _Scripted:
                 quality=1.0,
                 degenerate_x=self.degenerate,
             )
-        return MatchResult.failure("scripted failure")
+        return MatchResult.unusable(MatchFailure.NOT_CONVERGED, "scripted failure")
 
 
 @pytest.mark.parametrize("degenerate", [False, True])
@@ -199,6 +201,7 @@ def test_a_failed_match_is_retried_from_the_previous_scan_with_no_motion_predict
     if degenerate:
         # Held at zero along its free axis, the rescue is refused: the prediction stands.
         assert not result.usable[5] and result.n_unusable == 1
+        assert result.failures == collections.Counter({MatchFailure.NOT_CONVERGED: 1})
         np.testing.assert_allclose(result.poses[5], [0.5, 0.0, 0.0], atol=1e-12)
         assert not result.keyframe[4]
     else:

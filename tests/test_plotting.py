@@ -13,7 +13,8 @@ import matplotlib.pyplot as plt
 
 from ladar_core.frames import compose
 from ladar_core.matchers import HistogramMatcher, ThesisHistogramMatcher
-from ladar_core.matchers.base import MatchResult
+from ladar_core.matchers.base import MatchFailure, MatchResult
+from ladar_core.matchers.diagnostics import ThesisDiagnostics
 from ladar_core.plotting import (
     centred_correlation,
     plot_correlation,
@@ -81,17 +82,17 @@ def test_thesis_match_panels_mark_found_and_truth():
     labels = [line.get_label() for line in axes[1, 1].get_lines()]
     assert labels[:2] == ["thesis-exact", "improved"]
     x_found = next(line for line in axes[1, 1].get_lines() if line.get_label() == "found")
-    assert x_found.get_xdata()[0] == pytest.approx(
-        100 * result.diagnostics["aligned_translation"][0]
-    )
+    assert x_found.get_xdata()[0] == pytest.approx(100 * result.diagnostics.aligned_translation[0])
 
 
 def test_thesis_match_draws_a_failed_match_up_to_its_failure():
     a, b, _ = _pair()
     full = ThesisHistogramMatcher(filter_setting=15).match(a, b)
     keep = ("angle_histograms", "rotation_correlation", "angle_bin")
-    failed = MatchResult.failure(
-        "the angle correlation has 2 equal maxima", **{k: full.diagnostics[k] for k in keep}
+    failed = MatchResult.unusable(
+        MatchFailure.TIED_ROTATION,
+        "the angle correlation has 2 equal maxima",
+        ThesisDiagnostics(**{k: getattr(full.diagnostics, k) for k in keep}),
     )
     axes = plot_thesis_match(failed)
     assert "2 equal maxima" in axes[0, 1].get_title()
@@ -102,3 +103,15 @@ def test_thesis_match_rejects_other_matchers():
     a, b, _ = _pair()
     with pytest.raises(ValueError, match="thesis-exact match"):
         plot_thesis_match(HistogramMatcher().match(a, b))
+
+
+def test_thesis_match_overlays_only_the_histogram_matcher():
+    a, b, _ = _pair()
+    thesis = ThesisHistogramMatcher(filter_setting=15).match(a, b)
+    with pytest.raises(ValueError, match="overlay from the histogram matcher"):
+        plot_thesis_match(thesis, overlay=thesis)
+    # An overlay that failed before the matcher's work has no curves to draw.
+    failed = HistogramMatcher().match(a, "not a scan")
+    axes = plot_thesis_match(thesis, overlay=failed)
+    labels = [line.get_label() for line in axes[0, 1].get_lines()]
+    assert "thesis-exact" in labels and "improved" not in labels

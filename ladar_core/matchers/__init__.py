@@ -10,9 +10,19 @@ name           matcher
 ``icp-point``  the same with point-to-point ICP
 ``lines``      :class:`~ladar_core.matchers.lines.LineMatcher`, paired Hough lines
 =============  ==================================================================
+
+An unusable match says why as a :class:`MatchFailure`; each matcher's intermediate results are
+a dataclass of :mod:`.diagnostics`.
 """
 
-from .base import Matcher, MatchResult, MotionPrior
+from .base import Matcher, MatchFailure, MatchResult, MotionPrior
+from .diagnostics import (
+    Diagnostics,
+    HistogramDiagnostics,
+    IcpDiagnostics,
+    LineDiagnostics,
+    ThesisDiagnostics,
+)
 from .histogram import HistogramConfig, HistogramMatcher
 from .lines import LineMatcher, LineMatcherConfig
 from .registry import MATCHERS, REGISTRY, MatcherSpec, get_matcher_spec, make_matcher
@@ -21,15 +31,21 @@ from .thesis import ThesisConfig, ThesisHistogramMatcher
 __all__ = [
     "MATCHERS",
     "REGISTRY",
+    "Diagnostics",
     "HistogramConfig",
+    "HistogramDiagnostics",
     "HistogramMatcher",
+    "IcpDiagnostics",
+    "LineDiagnostics",
     "LineMatcher",
     "LineMatcherConfig",
+    "MatchFailure",
     "MatchResult",
     "Matcher",
     "MatcherSpec",
     "MotionPrior",
     "ThesisConfig",
+    "ThesisDiagnostics",
     "ThesisHistogramMatcher",
     "get_matcher_spec",
     "make_matcher",

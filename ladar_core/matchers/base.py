@@ -8,7 +8,8 @@ mounted off the vehicle's origin gives the vehicle's motion.
 
 Every matcher answers; none raises on bad scans. A match that cannot be trusted — too few valid
 points, no single correlation maximum, a refinement that did not converge — comes back with
-``usable=False`` and the reason.
+``usable=False``, its kind of failure as a :class:`MatchFailure` (to count like failures
+together) and the reason in words (for people).
 """
 
 from __future__ import annotations
@@ -16,15 +17,81 @@ from __future__ import annotations
 import abc
 import collections
 import dataclasses
+import enum
 import math
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..frames import check_poses, compose, inverse
 from ..scan import Scan
 
-__all__ = ["MatchResult", "Matcher", "MotionPrior", "as_prior", "configured"]
+if TYPE_CHECKING:
+    from .diagnostics import Diagnostics
+
+__all__ = ["MatchFailure", "MatchResult", "Matcher", "MotionPrior", "as_prior", "configured"]
+
+
+class MatchFailure(enum.StrEnum):
+    """Why a match is unusable: one member per kind of failure, whatever its numbers.
+
+    The member's value is a short name for summaries (``"refinement-not-converged"``);
+    :attr:`MatchResult.reason` says the same in words, with the numbers of the case.
+
+    Attributes
+    ----------
+    NOT_A_SCAN
+        A scan given is no :class:`~ladar_core.scan.Scan` (every matcher).
+    TOO_FEW_POINTS
+        A scan has fewer valid returns than the matcher's ``min_points`` (every matcher).
+    INVALID_PRIOR
+        The prior is no :class:`MotionPrior` and no valid pose (every matcher).
+    TOO_FEW_LINE_POINTS
+        Too few of a scan's points lie on lines: less line weight than ``min_axis_support``
+        (``histogram``), fewer than ``min_points`` line points (``icp``, ``icp-point``).
+    TOO_FEW_LINES
+        A scan has fewer lines than ``min_lines`` (``lines``).
+    TIED_ROTATION
+        The angle correlation has more than one equal maximum: no single rotation (``thesis``).
+    TIED_TRANSLATION
+        A distance correlation (along x or y of the aligned frame) has more than one equal
+        maximum: no single translation (``thesis``).
+    FLAT_ROTATION
+        The direction histograms correlate to nothing within the rotation window: no rotation
+        peak at all (``histogram``).
+    OUTSIDE_SEARCH_WINDOW
+        No line of one scan has a counterpart in the other within the search windows about the
+        prior (``lines``).
+    TOO_FEW_LINE_PAIRS
+        Fewer than ``min_pairs`` current lines agree on the rotation, or stay paired in the
+        refinement (``lines``).
+    TOO_FEW_CORRESPONDENCES
+        The point-to-line refinement kept fewer correspondences than ``min_inlier_share`` of the
+        current scan's line points (``histogram``).
+    NOT_CONVERGED
+        The point-to-line refinement was still moving after its last iteration (``histogram``).
+    SINGULAR
+        The refinement's normal equations are singular: the correspondences (``histogram``) or
+        the paired lines (``lines``) fix nothing.
+    LOW_FITNESS
+        ICP's fitness, the share of points with a correspondence, is below ``min_fitness``
+        (``icp``, ``icp-point``).
+    """
+
+    NOT_A_SCAN = "not-a-scan"
+    TOO_FEW_POINTS = "too-few-points"
+    INVALID_PRIOR = "invalid-prior"
+    TOO_FEW_LINE_POINTS = "too-few-line-points"
+    TOO_FEW_LINES = "too-few-lines"
+    TIED_ROTATION = "tied-rotation-peak"
+    TIED_TRANSLATION = "tied-translation-peak"
+    FLAT_ROTATION = "flat-rotation-correlation"
+    OUTSIDE_SEARCH_WINDOW = "outside-search-window"
+    TOO_FEW_LINE_PAIRS = "too-few-line-pairs"
+    TOO_FEW_CORRESPONDENCES = "too-few-correspondences"
+    NOT_CONVERGED = "refinement-not-converged"
+    SINGULAR = "singular-normal-equations"
+    LOW_FITNESS = "low-icp-fitness"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -114,7 +181,7 @@ class MatchResult:
     usable : bool
         Whether the estimate can be trusted as an update.
     reason : str
-        Why it is not usable ("" when it is).
+        Why it is not usable, in words with the case's numbers ("" when it is).
     quality : float
         0 (worthless) to 1 (sharp, unambiguous match); matcher-specific, comparable within one
         matcher.
@@ -124,8 +191,19 @@ class MatchResult:
     covariance : numpy.ndarray, shape (3, 3)
         Covariance-like uncertainty of ``pose`` (m², m·rad, rad²); infinite along degenerate
         directions, NaN when not estimated.
-    diagnostics : dict
-        Matcher-specific intermediate results (histograms, correlation curves) for plotting.
+    diagnostics : Diagnostics or None
+        The matcher's intermediate results (histograms, correlation curves) for plotting, one of
+        the dataclasses of :mod:`ladar_core.matchers.diagnostics`; None when the match failed
+        before the matcher's own work (a scan that is no Scan, too few valid returns, an invalid
+        prior).
+    failure : MatchFailure or None
+        The kind of failure when the match is not usable; None when it is.
+
+    Raises
+    ------
+    ValueError
+        When ``failure`` is not None for a usable result, or is not a :class:`MatchFailure` for
+        an unusable one.
     """
 
     pose: np.ndarray
@@ -135,7 +213,14 @@ class MatchResult:
     degenerate_x: bool = False
     degenerate_y: bool = False
     covariance: np.ndarray = dataclasses.field(default_factory=lambda: np.full((3, 3), np.nan))
-    diagnostics: dict[str, Any] = dataclasses.field(default_factory=dict, repr=False)
+    diagnostics: Diagnostics | None = dataclasses.field(default=None, repr=False)
+    failure: MatchFailure | None = None
+
+    def __post_init__(self):
+        if self.usable and self.failure is not None:
+            raise ValueError(f"Expected no failure for a usable match, got {self.failure!r}")
+        if not self.usable and not isinstance(self.failure, MatchFailure):
+            raise ValueError(f"Expected a MatchFailure for an unusable match, got {self.failure!r}")
 
     @property
     def degenerate(self) -> bool:
@@ -143,9 +228,27 @@ class MatchResult:
         return self.degenerate_x or self.degenerate_y
 
     @classmethod
-    def failure(cls, reason: str, **diagnostics) -> MatchResult:
-        """An unusable result with no estimate."""
-        return cls(pose=np.full(3, np.nan), usable=False, reason=reason, diagnostics=diagnostics)
+    def unusable(
+        cls, failure: MatchFailure, reason: str, diagnostics: Diagnostics | None = None
+    ) -> MatchResult:
+        """An unusable result with no estimate (the pose NaN).
+
+        Parameters
+        ----------
+        failure : MatchFailure
+            The kind of failure.
+        reason : str
+            The failure in words, with the case's numbers.
+        diagnostics : Diagnostics, optional
+            What the matcher found up to the failure.
+        """
+        return cls(
+            pose=np.full(3, np.nan),
+            usable=False,
+            reason=reason,
+            diagnostics=diagnostics,
+            failure=failure,
+        )
 
 
 def _axes_to_vehicle(result: MatchResult, mount_yaw: float) -> dict:
@@ -221,19 +324,22 @@ class Matcher(abc.ABC):
         Returns
         -------
         MatchResult
-            Never raises for bad scans: unusable results carry their reason.
+            Never raises for bad scans: unusable results carry their failure and reason.
         """
         for label, scan in (("reference", reference), ("current", current)):
             if not isinstance(scan, Scan):
-                return MatchResult.failure(f"{label} is not a Scan ({type(scan).__name__})")
+                return MatchResult.unusable(
+                    MatchFailure.NOT_A_SCAN, f"{label} is not a Scan ({type(scan).__name__})"
+                )
             if scan.n_valid < self.min_points:
-                return MatchResult.failure(
-                    f"{label} scan has {scan.n_valid} valid returns (fewer than {self.min_points})"
+                return MatchResult.unusable(
+                    MatchFailure.TOO_FEW_POINTS,
+                    f"{label} scan has {scan.n_valid} valid returns (fewer than {self.min_points})",
                 )
         try:
             prior = as_prior(prior)
         except ValueError as exc:
-            return MatchResult.failure(f"invalid prior: {exc}")
+            return MatchResult.unusable(MatchFailure.INVALID_PRIOR, f"invalid prior: {exc}")
         mount_ref, mount_cur = reference.sensor_pose, current.sensor_pose
         if not (mount_ref.any() or mount_cur.any()):
             return self.match_points(reference, current, prior)

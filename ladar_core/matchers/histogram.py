@@ -38,12 +38,20 @@ from ..frames import wrap_angle
 from ..prep.features import LocalGeometry, local_geometry
 from ..prep.filters import check_filter_setting, moving_average
 from ..scan import Scan
-from .base import Matcher, MatchResult, MotionPrior, configured
+from .base import Matcher, MatchFailure, MatchResult, MotionPrior, configured
 from .correlation import gaussian_spectrum
+from .diagnostics import HistogramDiagnostics
 
 __all__ = ["HistogramConfig", "HistogramMatcher"]
 
 TWO_PI = 2.0 * math.pi
+
+# The kind of failure of each status the point-to-line refinement can fail with.
+_REFINE_FAILURES = {
+    kernels.REFINE_TOO_FEW: MatchFailure.TOO_FEW_CORRESPONDENCES,
+    kernels.REFINE_NOT_CONVERGED: MatchFailure.NOT_CONVERGED,
+    kernels.REFINE_SINGULAR: MatchFailure.SINGULAR,
+}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -227,8 +235,9 @@ class HistogramMatcher(Matcher):
         cur = self.prepared(current)
         for label, prep in (("reference", ref), ("current", cur)):
             if prep.support < cfg.min_axis_support:
-                return MatchResult.failure(
-                    f"{label} scan has too few points on lines (weight {prep.support:.1f})"
+                return MatchResult.unusable(
+                    MatchFailure.TOO_FEW_LINE_POINTS,
+                    f"{label} scan has too few points on lines (weight {prep.support:.1f})",
                 )
         prior_pose = np.zeros(3) if prior is None else prior.pose
         rotation_window = math.radians(cfg.max_rotation_deg)
@@ -242,27 +251,33 @@ class HistogramMatcher(Matcher):
         psi, rotation_curve, distinctness = self._rotation(
             ref, cur, prior_pose[2], rotation_window, rotation_sigma
         )
+        searched = (prior_pose[2], rotation_window)
         if psi is None:
-            return MatchResult.failure(
+            return MatchResult.unusable(
+                MatchFailure.FLAT_ROTATION,
                 "the direction histograms share nothing within the rotation window",
-                rotation_correlation=rotation_curve,
+                HistogramDiagnostics(
+                    rotation_correlation=rotation_curve,
+                    angle_bin=math.radians(cfg.angle_bin_deg),
+                    rotation_window=searched,
+                ),
             )
         side = self._reference_side(ref)
         alpha = side.alpha
         translation, axis_info = self._translation(
             side, cur, psi, prior_pose[:2], translation_window, translation_sigma
         )
-        diagnostics = {
-            "rotation_correlation": rotation_curve,
-            "angle_bin": math.radians(cfg.angle_bin_deg),
-            "rotation_window": (prior_pose[2], rotation_window),
-            "alpha": alpha,
-            "histogram_pose": np.array([*translation, psi]),
+        diagnostics = HistogramDiagnostics(
+            rotation_correlation=rotation_curve,
+            angle_bin=math.radians(cfg.angle_bin_deg),
+            rotation_window=searched,
+            alpha=alpha,
+            histogram_pose=np.array([*translation, psi]),
             **axis_info,
-        }
-        pose = diagnostics["histogram_pose"].copy()
+        )
+        pose = diagnostics.histogram_pose.copy()
         if not cfg.refine:
-            flags = _flags_from_aligned(axis_info["degenerate_aligned"], alpha)
+            flags = _flags_from_aligned(diagnostics.degenerate_aligned, alpha)
             return MatchResult(
                 pose=pose,
                 usable=True,
@@ -273,11 +288,9 @@ class HistogramMatcher(Matcher):
                 diagnostics=diagnostics,
             )
         refined = self._refine(ref, cur, pose, prior_pose)
-        diagnostics.update(refined.pop("diagnostics"))
+        diagnostics = dataclasses.replace(diagnostics, **refined.pop("diagnostics"))
         if refined["failure"]:
-            return dataclasses.replace(
-                MatchResult.failure(refined["failure"]), diagnostics=diagnostics
-            )
+            return MatchResult.unusable(refined["code"], refined["failure"], diagnostics)
         return MatchResult(
             pose=refined["pose"],
             usable=True,
@@ -368,7 +381,8 @@ class HistogramMatcher(Matcher):
             sigma,
             cfg.min_axis_support,
         )
-        info: dict = {"degenerate_aligned": degenerate.tolist()}
+        # Fields of HistogramDiagnostics.
+        info: dict = {"degenerate_aligned": tuple(degenerate.tolist())}
         for i, label in enumerate("uv"):
             info[f"{label}_histograms"] = (side.histograms[i], h_cur[i])
             info[f"{label}_correlation"] = curves[i]
@@ -411,7 +425,11 @@ class HistogramMatcher(Matcher):
                 )
             else:
                 failure = "point-to-line refinement met singular normal equations"
-            return {"failure": failure, "diagnostics": {"refine_history": refined.history}}
+            return {
+                "failure": failure,
+                "code": _REFINE_FAILURES[refined.status],
+                "diagnostics": {"refine_history": refined.history},
+            }
         eigenvalues, eigenvectors, inverse = kernels.information_summary(refined.hessian)
         # A direction is unconstrained when its information is a negligible share of the total
         # and no correspondence faces it: the slight tilt of noisy normals along a hallway's

@@ -17,7 +17,8 @@ import numpy as np
 from ..prep.features import local_geometry
 from ..scan import Scan
 from ..sim.open3d_support import import_open3d
-from .base import Matcher, MatchResult, MotionPrior, configured
+from .base import Matcher, MatchFailure, MatchResult, MotionPrior, configured
+from .diagnostics import IcpDiagnostics
 
 __all__ = ["IcpConfig", "IcpMatcher"]
 
@@ -111,7 +112,9 @@ class IcpMatcher(Matcher):
         target = self.prepared(reference)
         source = self.prepared(current)
         if len(target.points) < self.min_points or len(source.points) < self.min_points:
-            return MatchResult.failure("too few points on lines for ICP")
+            return MatchResult.unusable(
+                MatchFailure.TOO_FEW_LINE_POINTS, "too few points on lines for ICP"
+            )
         guess = np.zeros(3) if prior is None else prior.pose
         init = np.eye(4)
         c, s = math.cos(guess[2]), math.sin(guess[2])
@@ -129,12 +132,13 @@ class IcpMatcher(Matcher):
         pose = np.array(
             [transform[0, 3], transform[1, 3], math.atan2(transform[1, 0], transform[0, 0])]
         )
-        diagnostics = {"fitness": result.fitness, "inlier_rmse": result.inlier_rmse}
+        diagnostics = IcpDiagnostics(fitness=result.fitness, inlier_rmse=result.inlier_rmse)
         if result.fitness < self.config.min_fitness:
-            failed = MatchResult.failure(
-                f"ICP fitness {result.fitness:.2f} below {self.config.min_fitness:.2f}"
+            return MatchResult.unusable(
+                MatchFailure.LOW_FITNESS,
+                f"ICP fitness {result.fitness:.2f} below {self.config.min_fitness:.2f}",
+                diagnostics,
             )
-            return dataclasses.replace(failed, diagnostics=diagnostics)
         return MatchResult(
             pose=pose, usable=True, quality=float(result.fitness), diagnostics=diagnostics
         )

@@ -40,7 +40,8 @@ import numpy as np
 
 from ..prep.lines import LineConfig, LineSet, check_fields, extract_lines
 from ..scan import Scan
-from .base import Matcher, MatchResult, MotionPrior
+from .base import Matcher, MatchFailure, MatchResult, MotionPrior
+from .diagnostics import LineDiagnostics
 
 __all__ = ["LineMatcher", "LineMatcherConfig"]
 
@@ -160,8 +161,9 @@ class LineMatcher(Matcher):
         ref, cur = self.prepared(reference), self.prepared(current)
         for label, lines in (("reference", ref), ("current", cur)):
             if len(lines) < cfg.min_lines:
-                return MatchResult.failure(
-                    f"{label} scan has {len(lines)} lines (fewer than {cfg.min_lines})"
+                return MatchResult.unusable(
+                    MatchFailure.TOO_FEW_LINES,
+                    f"{label} scan has {len(lines)} lines (fewer than {cfg.min_lines})",
                 )
         prior_pose = np.zeros(3) if prior is None else prior.pose
         rotation_window = math.radians(cfg.max_rotation_deg)
@@ -169,22 +171,22 @@ class LineMatcher(Matcher):
         if prior is not None:
             rotation_window = min(rotation_window, prior.rotation_window)
             translation_window = min(translation_window, prior.translation_window)
-        diagnostics = {"reference_lines": ref, "current_lines": cur}
+        diagnostics = LineDiagnostics(reference_lines=ref, current_lines=cur)
         pairs = _candidates(cfg, ref, cur, prior_pose, rotation_window, translation_window)
         if pairs["i"].size == 0:
-            return dataclasses.replace(
-                MatchResult.failure("no line pairs within the search window"),
-                diagnostics=diagnostics,
+            return MatchResult.unusable(
+                MatchFailure.OUTSIDE_SEARCH_WINDOW,
+                "no line pairs within the search window",
+                diagnostics,
             )
         psi, consistent = _rotation(cfg, pairs, prior_pose[2])
         pairs = {key: value[consistent] for key, value in pairs.items()}
         if np.unique(pairs["j"]).size < cfg.min_pairs:
-            return dataclasses.replace(
-                MatchResult.failure(
-                    f"{np.unique(pairs['j']).size} current lines agree on a rotation "
-                    f"(fewer than {cfg.min_pairs})"
-                ),
-                diagnostics=diagnostics,
+            return MatchResult.unusable(
+                MatchFailure.TOO_FEW_LINE_PAIRS,
+                f"{np.unique(pairs['j']).size} current lines agree on a rotation "
+                f"(fewer than {cfg.min_pairs})",
+                diagnostics,
             )
         translation = _best_translation(
             cfg, ref, cur, pairs, psi, prior_pose[:2], translation_window
@@ -193,14 +195,15 @@ class LineMatcher(Matcher):
         try:
             solved = _refine(cfg, ref, cur, pairs, pose, prior_pose)
         except np.linalg.LinAlgError as exc:  # paired lines that fix nothing at all
-            return dataclasses.replace(
-                MatchResult.failure(f"the paired lines give singular normal equations ({exc})"),
-                diagnostics=diagnostics,
+            return MatchResult.unusable(
+                MatchFailure.SINGULAR,
+                f"the paired lines give singular normal equations ({exc})",
+                diagnostics,
             )
-        diagnostics.update(solved["diagnostics"])
+        diagnostics = dataclasses.replace(diagnostics, **solved["diagnostics"])
         if solved["failure"]:
-            return dataclasses.replace(
-                MatchResult.failure(solved["failure"]), diagnostics=diagnostics
+            return MatchResult.unusable(
+                MatchFailure.TOO_FEW_LINE_PAIRS, solved["failure"], diagnostics
             )
         paired = np.unique(solved["j"])
         quality = float(cur.n_points[paired].sum() / max(cur.n_points.sum(), 1))
@@ -330,7 +333,8 @@ def _nearest_pairs(cfg, ref, cur, pairs, pose, prior_psi: float):
 
 
 def _refine(cfg, ref: LineSet, cur: LineSet, pairs, pose, prior_pose):
-    """Pairing and weighted least squares in turn; the pose, covariance and degeneracy."""
+    """Pairing and weighted least squares in turn; the pose, covariance and degeneracy (and
+    fields of :class:`LineDiagnostics`)."""
     out = {"failure": "", "diagnostics": {}}
     chosen = None
     history = []

@@ -34,8 +34,9 @@ import numpy as np
 from ..frames import rotation_2d, wrap_angle
 from ..prep.filters import check_filter_setting, moving_average
 from ..scan import Scan
-from .base import Matcher, MatchResult, MotionPrior, configured
+from .base import Matcher, MatchFailure, MatchResult, MotionPrior, configured
 from .correlation import circular_histogram, unique_argmax
+from .diagnostics import ThesisDiagnostics
 
 __all__ = ["ThesisConfig", "ThesisHistogramMatcher", "segment_angles"]
 
@@ -167,14 +168,16 @@ class ThesisHistogramMatcher(Matcher):
         if self._outside_bound is not None:
             searched = np.where(self._outside_bound, -1.0, rotation_curve)  # counts are >= 0
         k, ties = unique_argmax(searched)
-        diagnostics = {
-            "angle_histograms": (h1, h2),
-            "rotation_correlation": rotation_curve,
-            "angle_bin": math.radians(cfg.angle_bin_deg),
-        }
+        diagnostics = ThesisDiagnostics(
+            angle_histograms=(h1, h2),
+            rotation_correlation=rotation_curve,
+            angle_bin=math.radians(cfg.angle_bin_deg),
+        )
         if ties > 1:
-            return MatchResult.failure(
-                f"the angle correlation has {ties} equal maxima", **diagnostics
+            return MatchResult.unusable(
+                MatchFailure.TIED_ROTATION,
+                f"the angle correlation has {ties} equal maxima",
+                diagnostics,
             )
         theta = wrap_angle(k * math.radians(cfg.angle_bin_deg))
         n_fold = round(cfg.fold_deg / cfg.angle_bin_deg)
@@ -185,8 +188,8 @@ class ThesisHistogramMatcher(Matcher):
             alpha -= math.radians(cfg.fold_deg)
         q1 = p1 @ rotation_2d(-alpha).T
         q2 = p2 @ rotation_2d(theta - alpha).T
-        diagnostics.update(
-            theta=theta, folded_histogram=folded, alpha=alpha, aligned_points=(q1, q2)
+        diagnostics = dataclasses.replace(
+            diagnostics, theta=theta, folded_histogram=folded, alpha=alpha, aligned_points=(q1, q2)
         )
         shifts = []
         n_dist = cfg.distance_bins
@@ -198,17 +201,20 @@ class ThesisHistogramMatcher(Matcher):
         for axis, label in ((0, "x"), (1, "y")):
             curve = curves[axis]
             kd, ties = unique_argmax(curve)
-            diagnostics[f"{label}_histograms"] = (h_ref[axis], h_cur[axis])
-            diagnostics[f"{label}_correlation"] = curve
+            pair = (h_ref[axis], h_cur[axis])
+            step = {f"{label}_histograms": pair, f"{label}_correlation": curve}
+            diagnostics = dataclasses.replace(diagnostics, **step)
             if ties > 1:
-                return MatchResult.failure(
-                    f"the {label} correlation has {ties} equal maxima", **diagnostics
+                return MatchResult.unusable(
+                    MatchFailure.TIED_TRANSLATION,
+                    f"the {label} correlation has {ties} equal maxima",
+                    diagnostics,
                 )
             shift = kd * cfg.distance_bin
             shifts.append(shift - cfg.window if shift >= cfg.window / 2 else shift)
         aligned_translation = np.array(shifts)
         translation = rotation_2d(alpha) @ aligned_translation
-        diagnostics["aligned_translation"] = aligned_translation
+        diagnostics = dataclasses.replace(diagnostics, aligned_translation=aligned_translation)
         # Quality: how far the peak stands above the best rival outside its own lobe (1 deg).
         lobe = round(1.0 / cfg.angle_bin_deg)
         rivals = searched.copy()

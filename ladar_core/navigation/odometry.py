@@ -21,7 +21,7 @@ eq 3.6: each body-frame translation is turned into the navigation frame by the c
   can jump by up to ``revisit_correction`` when a revisit corrects it;
 * compensates the in-scan motion of spinning scanners (:func:`ladar_core.prep.deskew.deskew`) with
   each scan's own velocity, estimated by a previous pass over the sequence;
-* skips unusable matches and counts them with their reasons: the scan gets the predicted pose
+* skips unusable matches and counts them by kind of failure: the scan gets the predicted pose
   (the thesis: "the result is not appropriate to include as an update"); when a match against the
   keyframe fails, the previous scan is tried instead and, if that works, becomes the keyframe, so
   that a run of failures cannot leave the keyframe behind for good.
@@ -33,7 +33,6 @@ import collections
 import dataclasses
 import math
 import numbers
-import re
 import types
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -41,7 +40,7 @@ from typing import Any
 import numpy as np
 
 from ..frames import compose, relative, wrap_angle
-from ..matchers.base import Matcher, MatchResult, MotionPrior
+from ..matchers.base import Matcher, MatchFailure, MatchResult, MotionPrior
 from ..matchers.registry import get_matcher_spec
 from ..prep.deskew import deskew
 from ..prep.levelling import level_scan
@@ -225,8 +224,9 @@ class OdometryResult:
         then includes the revisit's correction).
     results : tuple of MatchResult or None
         The match behind each pose (None for the first scan).
-    reasons : collections.Counter
-        Why matches were unusable, with counts.
+    failures : collections.Counter of MatchFailure
+        How many of the scans' matches were unusable, by kind of failure (the matches in
+        ``results`` say why in words).
     """
 
     indices: np.ndarray
@@ -236,7 +236,7 @@ class OdometryResult:
     keyframe: np.ndarray
     revisited: np.ndarray
     results: tuple
-    reasons: collections.Counter
+    failures: collections.Counter[MatchFailure]
 
     @property
     def n_unusable(self) -> int:
@@ -318,11 +318,6 @@ def select_scans(times, *, stride: int | None = None, rate: float | None = None)
         chosen.append(nxt)
         last = clock[nxt]
     return np.array(chosen)
-
-
-def _reason_kind(reason: str) -> str:
-    """A reason without its numbers, so that like failures are counted together."""
-    return re.sub(r"\s*\([^)]*\)", "", re.sub(r"-?\d+(\.\d+)?", "N", reason)).strip()
 
 
 def run_odometry(
@@ -414,7 +409,7 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
     revisited = np.zeros(indices.size, dtype=bool)
     travelled = 0.0  # path length from the first scan to the last one done, metres
     results: list[MatchResult | None] = [None]
-    reasons: collections.Counter = collections.Counter()
+    failures: collections.Counter[MatchFailure] = collections.Counter()
 
     def prepared(k: int) -> Scan:
         raw = scans[indices[k]]
@@ -508,7 +503,7 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
         else:
             poses[k] = predicted
             usable[k] = False
-            reasons[_reason_kind(result.reason)] += 1
+            failures[result.failure] += 1
             travelled += math.hypot(step[0], step[1])
         # The step as matched, without a revisit's correction: a correction is not motion and
         # must not be extrapolated into the next prediction.
@@ -524,7 +519,7 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
         keyframe=keyframe,
         revisited=revisited,
         results=tuple(results),
-        reasons=reasons,
+        failures=failures,
     )
 
 
