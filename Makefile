@@ -15,7 +15,8 @@ EXECUTED := $(patsubst book/%.py,$(OUT)/notebooks/%.ipynb,$(CHAPTERS))
 # The front page collects every chapter's results, so it runs after them.
 FRONT := $(OUT)/notebooks/index.ipynb
 PKG_SOURCES := $(shell find ladar_core -name '*.py' 2>/dev/null)
-# The chapters and the tests keep the replayed quadrotor profiles here (ladar_core.vehicle.builtin_profiles).
+# The chapters and the tests keep the replayed quadrotor profiles (ladar_core.vehicle.builtin_profiles)
+# and the Monte Carlo trials (ladar_core.evaluation.trial_cache, in LADAR_CACHE_DIR/experiments) here.
 LADAR_CACHE_DIR ?= $(abspath build/cache)
 CACHE_ENV := LADAR_CACHE_DIR=$(LADAR_CACHE_DIR)
 

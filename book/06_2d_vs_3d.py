@@ -59,7 +59,7 @@ REALISTIC_TRIALS = 5
 IMPROVED_TRIALS = 3
 WORKERS = 2
 PROGRESS = False
-CACHE_DIR = None  # None: the package's build/cache/experiments
+CACHE_DIR = None  # None: $LADAR_CACHE_DIR/experiments, else the user cache (make: build/cache)
 RESULTS_DIR = "../build/full/results"
 
 # %%

@@ -5,12 +5,14 @@ import concurrent.futures
 import dataclasses
 import logging
 import math
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from ladar_core.evaluation import experiments
+from ladar_core.evaluation import experiments, trial_cache
+from ladar_core.evaluation import sweeps as sweep_module
 from ladar_core.evaluation.catalog import named_trajectory
 from ladar_core.evaluation.experiments import (
     THESIS_ODOMETRY,
@@ -137,7 +139,7 @@ def test_bad_sweeps_raise_before_any_work(monkeypatch):
     def refuse(trial):
         raise AssertionError("no trial should run")
 
-    monkeypatch.setattr(experiments, "run_trial", refuse)
+    monkeypatch.setattr(sweep_module, "run_trial", refuse)
     with pytest.raises(ValueError, match=r"Trial\.noise to be a finite number >= 0"):
         sweep({"noise": [0.02, -1.0]}, root_seed=1, **QUIET)
     with pytest.raises(ValueError, match="derives the seeds"):
@@ -211,7 +213,7 @@ def test_cache_reuses_trials_and_misses_on_a_changed_parameter(tmp_path, monkeyp
     stamps = [f.stat().st_mtime_ns for f in files]
     calls = []
     real = experiments.run_trial
-    monkeypatch.setattr(experiments, "run_trial", lambda t: calls.append(t) or real(t))
+    monkeypatch.setattr(sweep_module, "run_trial", lambda t: calls.append(t) or real(t))
     second = sweep(dataclasses.replace(SMALL, label="again"), **kwargs)
     assert calls == [] and second.attrs["cached"] == 2
     assert (second["label"] == "again").all()
@@ -237,8 +239,38 @@ def test_cache_key_covers_parameters_objects_and_version(monkeypatch):
     thesis = dataclasses.replace(trial, odometry=THESIS_ODOMETRY)
     assert cache_key(thesis) != cache_key(trial)  # explicit config vs the matcher's default
     before = cache_key(trial)
-    monkeypatch.setattr(experiments, "__version__", "99.0")
+    monkeypatch.setattr(trial_cache, "__version__", "99.0")
     assert cache_key(trial) != before
+
+
+def test_the_default_cache_is_under_ladar_cache_dir_else_the_user_cache(tmp_path, monkeypatch):
+    import platformdirs
+
+    monkeypatch.setenv("LADAR_CACHE_DIR", str(tmp_path / "root"))
+    assert experiments.default_cache_dir() == tmp_path / "root" / "experiments"
+    assert experiments.DEFAULT_CACHE_DIR == tmp_path / "root" / "experiments"  # resolved now
+    user = Path(platformdirs.user_cache_dir("ladar")) / "experiments"
+    for unset in (None, ""):
+        if unset is None:
+            monkeypatch.delenv("LADAR_CACHE_DIR")
+        else:
+            monkeypatch.setenv("LADAR_CACHE_DIR", unset)
+        assert experiments.default_cache_dir() == user
+    package = Path(experiments.__file__).resolve().parents[1]
+    assert package not in user.parents  # not inside an installed package's site-packages
+
+
+def test_a_sweep_resolves_the_default_cache_when_it_runs(tmp_path, monkeypatch):
+    monkeypatch.setenv("LADAR_CACHE_DIR", str(tmp_path))  # set after the package was imported
+    kwargs = {"trials_per_setting": 1, "root_seed": 3, "progress": False}
+    first = sweep(SMALL, **kwargs)
+    assert first.attrs["computed"] == 1
+    assert len(list((tmp_path / "experiments").glob("*.pkl"))) == 1
+    again = sweep(SMALL, cache_dir=None, **kwargs)
+    assert again.attrs["cached"] == 1
+    pd.testing.assert_frame_equal(first, again)
+    assert trial_cache.resolve_cache_dir(False) is None
+    assert trial_cache.resolve_cache_dir(str(tmp_path)) == tmp_path
 
 
 # --- statistics ---------------------------------------------------------------------------------
