@@ -69,7 +69,8 @@ from ladar_core.frames import compose, relative, wrap_angle
 from ladar_core.io import datasets, read_carmen
 from ladar_core.matchers import make_matcher
 from ladar_core.plotting import use_book_style
-from ladar_core.prep.lines import extract_lines, hough_votes, window_fidelity
+from ladar_core.prep.hough import hough_votes
+from ladar_core.prep.lines import extract_lines, window_fidelity
 from ladar_core.sim.scene import builtin_scene
 from ladar_core.sim.sensors import get_sensor
 from ladar_core.sim.simulate import simulate_scan

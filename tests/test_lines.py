@@ -7,14 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from ladar_core.prep.lines import (
-    LineConfig,
-    LineSet,
-    chi2_quantile,
-    extract_lines,
-    hough_votes,
-    window_fidelity,
-)
+from ladar_core.prep.hough import hough_votes
+from ladar_core.prep.line_fits import chi2_quantile
+from ladar_core.prep.lines import LineConfig, LineSet, extract_lines, window_fidelity
 from ladar_core.scan import Scan
 from ladar_core.sim.scene import Scene2D, builtin_scene
 from ladar_core.sim.sensors import get_sensor
