@@ -6,8 +6,9 @@ contract in ``pyproject.toml``):
 
 * :mod:`~ladar_core.cli`: the ``ladar`` command (simulate, odometry, evaluate);
 * :mod:`~ladar_core.plotting`: the book's figures (matplotlib);
-* :mod:`~ladar_core.evaluation`: metrics (run errors, the relation metric), Monte Carlo
-  experiments, typed results, time stamps, noise statistics;
+* :mod:`~ladar_core.evaluation`: metrics (run errors, the relation metric), the catalog of
+  named scenes, trajectories and sensors, Monte Carlo trials and sweeps, typed results, time
+  stamps, noise statistics;
 * :mod:`~ladar_core.navigation`: laser odometry, loop closure, the pose graph;
 * :mod:`~ladar_core.matchers`: the scan matchers behind one interface (thesis-exact and
   improved histogram correlation, Open3D ICP, paired lines);
@@ -19,8 +20,9 @@ contract in ``pyproject.toml``):
 * :mod:`~ladar_core.sim`: scenes (2D and 3D), sensor models, ray casting, trajectories, the
   simulator, the Open3D bridge;
 * :mod:`~ladar_core.scan`: laser scans and sequences of them;
-* :mod:`~ladar_core.frames` (frames, angles, poses: the conventions, stated once) and
-  :mod:`~ladar_core.kernels` (the numba-compiled loops).
+* :mod:`~ladar_core.frames` (frames, angles, poses: the conventions, stated once),
+  :mod:`~ladar_core.kernels` (the numba-compiled loops) and :mod:`~ladar_core.checks` (one
+  validation rule for every kind of setting).
 
 The names a user needs are here, imported on first use (``import ladar_core`` stays light: no
 numba, no matplotlib until a name needs them)::
