@@ -197,9 +197,9 @@ hallway_trials = [simulated("hallway", m, f"hallway|{m}") for m in matchers]
 #
 # The improved histogram matcher differs from the thesis's in five ways inside the matcher
 # (`ladar_core/matchers/histogram.py`) and in six in the odometry around it
-# (`ladar_core/navigation/odometry.py`). Each variant below switches one of them off with a setting that
-# exists; where an improvement has no switch, the table says so rather than the library being
-# changed for this chapter.
+# (`ladar_core/navigation/odometry.py`). Each variant below switches one of them off with a
+# setting that exists; where an improvement has no switch, the table says so rather than the
+# library being changed for this chapter.
 
 # %%
 INF = math.inf
