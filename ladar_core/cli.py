@@ -34,12 +34,11 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .evaluation.catalog import resolve_scene, resolve_sensor, resolve_trajectory
 from .evaluation.metrics import relation_closures, relation_errors, run_errors
 from .io import (
     FileFormatError,
     read_carmen,
-    read_scene,
-    read_trajectory_csv,
     read_tum,
     write_carmen,
     write_tum,
@@ -47,21 +46,17 @@ from .io import (
 from .io.errors import atomic_output, check_outputs
 from .io.relations import read_relations
 from .io.rosbag import read_rosbag_scans
-from .io.sensor_json import read_sensor
 from .io.tum import quaternions_from_euler
-from .matchers import MATCHERS, make_matcher
+from .matchers import MATCHERS, REGISTRY, make_matcher
 from .navigation.loops import close_loops
 from .navigation.odometry import REVISIT_MODES, OdometryConfig, run_odometry
 from .scan import ScanSequence
-from .sim.scene import BUILTIN_SCENES, Scene2D, builtin_scene
+from .sim.scene import BUILTIN_SCENES, Scene2D
 from .sim.scene3d import Scene3D, extrude
-from .sim.sensors import SENSORS, SensorModel, get_sensor
+from .sim.sensors import SENSORS
 from .sim.simulate import simulate_run, simulate_run_3d
-from .sim.trajectory import BUILTIN_TRAJECTORIES, Trajectory3D, builtin_trajectory
-from .vehicle import PROFILE_NAMES, builtin_profile
-
-FLIGHT_ALTITUDE = 1.5
-"""Height (m) at which a planar trajectory is flown in ``--mode 3d`` (level, mid-room)."""
+from .sim.trajectory import BUILTIN_TRAJECTORIES
+from .vehicle import PROFILE_NAMES
 
 __all__ = ["main"]
 
@@ -77,53 +72,6 @@ file that cannot be read as its format (:class:`~ladar_core.io.FileFormatError`)
 cannot be opened or written (``OSError``). Anything else is an internal error (exit status 3)."""
 
 USAGE_ERROR, INTERNAL_ERROR = 2, 3
-
-
-def _scene(spec: str):
-    if spec.lower() in BUILTIN_SCENES:
-        return builtin_scene(spec)
-    path = Path(spec)
-    if not path.is_file():
-        raise CommandError(
-            f"scene {spec!r} is neither a built-in ({', '.join(BUILTIN_SCENES)}) nor a file"
-        )
-    return read_scene(path)
-
-
-def _sensor(spec: str) -> SensorModel:
-    """A built-in sensor model by name, or a sensor JSON file (:mod:`ladar_core.io.sensor_json`)."""
-    if spec.strip().lower().replace("_", "-") in SENSORS:
-        return get_sensor(spec)
-    path = Path(spec)
-    if not path.is_file():
-        raise CommandError(
-            f"sensor {spec!r} is neither a built-in ({', '.join(sorted(SENSORS))}) nor a file"
-        )
-    return read_sensor(path)
-
-
-def _trajectory(spec: str, mode: str):
-    """A Trajectory2D (2d) or Trajectory3D (3d): built-ins, quadrotor profiles or a CSV file."""
-    key = spec.lower()
-    if key in PROFILE_NAMES:
-        flight = builtin_profile(key).trajectory
-        return flight if mode == "3d" else flight.to_2d()
-    if key in BUILTIN_TRAJECTORIES:
-        planar = builtin_trajectory(spec)
-    else:
-        path = Path(spec)
-        if not path.is_file():
-            names = ", ".join([*BUILTIN_TRAJECTORIES, *PROFILE_NAMES])
-            raise CommandError(f"trajectory {spec!r} is neither a built-in ({names}) nor a file")
-        planar = read_trajectory_csv(path)
-    if mode == "2d":
-        return planar
-    level = np.zeros((len(planar), 3))
-    level[:, 2] = planar.poses[:, 2]
-    heights = np.full(len(planar), FLIGHT_ALTITUDE)
-    return Trajectory3D(
-        planar.times, np.column_stack([planar.poses[:, :2], heights]), level, name=planar.name
-    )
 
 
 def _mount(text: str) -> tuple[float, float, float]:
@@ -177,9 +125,9 @@ def _quoted(text: str, limit: int = 40) -> str:
 
 def _cmd_simulate(args) -> int:
     check_outputs([args.output, args.truth], inputs=[args.scene, args.trajectory, args.sensor])
-    scene = _scene(args.scene)
-    trajectory = _trajectory(args.trajectory, args.mode)
-    sensor = _sensor(args.sensor)
+    scene = resolve_scene(args.scene)
+    trajectory = resolve_trajectory(args.trajectory, args.mode)
+    sensor = resolve_sensor(args.sensor)
     if isinstance(scene, Scene3D) and args.mode == "2d":
         raise CommandError(f"scene {scene.name!r} is a 3D scene; simulate it with --mode 3d")
     if isinstance(scene, Scene2D):
@@ -272,14 +220,7 @@ def _cmd_odometry(args) -> int:
     if args.filter is not None:
         settings["filter_setting"] = args.filter
     matcher = make_matcher(args.method, **settings)
-    thesis = args.method == "thesis"
-    config = OdometryConfig(
-        rate=args.rate,
-        keyframes=not thesis,
-        predict=not thesis,
-        deskew_passes=0 if thesis else 2,
-        revisit=args.revisit,
-    )
+    config = OdometryConfig.for_matcher(args.method, rate=args.rate, revisit=args.revisit)
     from tqdm import tqdm
 
     started = time.perf_counter()
@@ -562,7 +503,9 @@ def _parser() -> argparse.ArgumentParser:
     sim.add_argument(
         "--trajectory",
         required=True,
-        help=f"built-in ({', '.join(BUILTIN_TRAJECTORIES)}) or a t,x,y,yaw CSV file",
+        help=f"built-in ({', '.join(BUILTIN_TRAJECTORIES)}), quadrotor profile "
+        f"({', '.join(PROFILE_NAMES)}), several of one kind joined by '+' (flown one after the "
+        "other), or a t,x,y,yaw CSV file",
     )
     sim.add_argument(
         "--sensor",
@@ -674,7 +617,8 @@ def _parser() -> argparse.ArgumentParser:
         "--method",
         choices=MATCHERS,
         default="histogram",
-        help="matcher (default: histogram, the improved histogram correlation)",
+        help="matcher (default: histogram): "
+        + "; ".join(f"{name}: {spec.description}" for name, spec in REGISTRY.items()),
     )
     odo.add_argument(
         "--rate",

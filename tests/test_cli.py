@@ -429,7 +429,7 @@ def test_evaluate_relations_with_bad_rows_strict_and_lenient(tmp_path):
     ("method", "extra", "message"),
     [
         ("icp", ["--filter", "5"], "matcher 'icp' has no setting 'filter_setting'"),
-        ("histogram", ["--filter", "-3"], "filter_setting of 0 or more"),
+        ("histogram", ["--filter", "-3"], "filter_setting to be an integer in [0, 1000]"),
         ("nonsense", [], "invalid choice"),
     ],
 )

@@ -34,6 +34,7 @@ import math
 import numpy as np
 
 from .. import kernels
+from ..checks import check_integer_fields, check_real_fields, expected
 from ..frames import wrap_angle
 from ..prep.features import LocalGeometry, local_geometry
 from ..prep.filters import check_filter_setting, moving_average
@@ -134,7 +135,7 @@ class HistogramConfig:
     min_inlier_share: float = 0.25
 
     def __post_init__(self):
-        for name in (
+        positive = (
             "angle_bin_deg",
             "distance_bin",
             "window",
@@ -143,20 +144,35 @@ class HistogramConfig:
             "refine_gate",
             "min_gate",
             "max_extent",
-        ):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"Expected a positive {name}, got {value!r}")
-        for name in ("half_window", "refine_iterations", "refine_max_points"):
-            value = getattr(self, name)
-            if not (isinstance(value, int) and value >= 1):
-                raise ValueError(f"Expected a whole {name} of at least 1, got {value!r}")
-        check_filter_setting(self.filter_setting)
+        )
+        check_real_fields(self, positive, low=0.0, low_open=True)
+        non_negative = (
+            "angle_smoothing_deg",
+            "distance_smoothing",
+            "min_axis_support",
+            "max_normal_angle_deg",
+            "min_direction_support",
+        )
+        check_real_fields(self, non_negative, low=0.0)
+        check_real_fields(self, ("across_tolerance_deg",), low=0.0, high=90.0)
+        check_real_fields(
+            self, ("min_linearity", "min_constraint_share", "min_inlier_share"), low=0.0, high=1.0
+        )
+        check_integer_fields(self, ("half_window", "refine_iterations", "refine_max_points"), low=1)
+        object.__setattr__(
+            self,
+            "filter_setting",
+            check_filter_setting(self.filter_setting, "HistogramConfig.filter_setting"),
+        )
         if abs(90.0 / self.angle_bin_deg - round(90.0 / self.angle_bin_deg)) > 1e-6:
             # The main direction is found in the histogram folded onto 90 deg.
-            raise ValueError(f"Expected angle_bin_deg to divide 90, got {self.angle_bin_deg!r}")
+            raise expected("HistogramConfig.angle_bin_deg", "a divisor of 90", self.angle_bin_deg)
         if abs(self.window / self.distance_bin - round(self.window / self.distance_bin)) > 1e-6:
-            raise ValueError("Expected distance_bin to divide window")
+            raise expected(
+                "HistogramConfig.distance_bin",
+                f"a divisor of window ({self.window!r})",
+                self.distance_bin,
+            )
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from ..checks import check_choice_field, check_integer_fields, check_real_fields
 from ..prep.features import local_geometry
 from ..scan import Scan
 from ..sim.open3d_support import import_open3d
@@ -47,12 +48,11 @@ class IcpConfig:
     min_fitness: float = 0.3
 
     def __post_init__(self):
-        if self.method not in ("point_to_plane", "point_to_point"):
-            raise ValueError(
-                f"Expected method 'point_to_plane' or 'point_to_point', got {self.method!r}"
-            )
-        if not self.max_correspondence_distance > 0:
-            raise ValueError("Expected a positive max_correspondence_distance")
+        check_choice_field(self, "method", ("point_to_plane", "point_to_point"))
+        check_real_fields(self, ("max_correspondence_distance",), low=0.0, low_open=True)
+        check_integer_fields(self, ("max_iterations",), low=1)
+        check_real_fields(self, ("relative_fitness", "relative_rmse"), low=0.0)
+        check_real_fields(self, ("min_fitness",), low=0.0, high=1.0)
 
 
 class IcpMatcher(Matcher):

@@ -38,7 +38,8 @@ import math
 
 import numpy as np
 
-from ..prep.lines import LineConfig, LineSet, check_fields, extract_lines
+from ..checks import check_integer_fields, check_real_fields, expected
+from ..prep.lines import LineConfig, LineSet, extract_lines
 from ..scan import Scan
 from .base import Matcher, MatchFailure, MatchResult, MotionPrior
 from .diagnostics import LineDiagnostics
@@ -98,7 +99,7 @@ class LineMatcherConfig:
 
     def __post_init__(self):
         if not isinstance(self.lines, LineConfig):
-            raise ValueError(f"Expected a LineConfig for lines, got {type(self.lines).__name__}")
+            raise expected("LineMatcherConfig.lines", "a LineConfig", self.lines)
         positive = (
             "max_rotation_deg",
             "max_translation",
@@ -106,10 +107,10 @@ class LineMatcherConfig:
             "rho_tolerance",
             "min_constraint_ratio",
         )
-        check_fields(self, positive, low=0.0, strict=True)
-        check_fields(self, ("overlap_margin",))
-        check_fields(
-            self, ("min_lines", "min_pairs", "iterations", "max_hypotheses"), low=1, integer=True
+        check_real_fields(self, positive, low=0.0, low_open=True)
+        check_real_fields(self, ("overlap_margin",), low=0.0)
+        check_integer_fields(
+            self, ("min_lines", "min_pairs", "iterations", "max_hypotheses"), low=1
         )
 
 

@@ -31,6 +31,7 @@ import math
 
 import numpy as np
 
+from ..checks import check_real_fields, expected
 from ..frames import rotation_2d, wrap_angle
 from ..prep.filters import check_filter_setting, moving_average
 from ..scan import Scan
@@ -73,6 +74,9 @@ class ThesisConfig:
     max_rotation_deg: float = 180.0
 
     def __post_init__(self):
+        check_real_fields(
+            self, ("angle_bin_deg", "fold_deg", "distance_bin", "window"), low=0.0, low_open=True
+        )
         n_angle = 360.0 / self.angle_bin_deg
         n_fold = self.fold_deg / self.angle_bin_deg
         n_dist = self.window / self.distance_bin
@@ -82,14 +86,15 @@ class ThesisConfig:
             ("window / distance_bin", n_dist),
         ):
             if not (n >= 2 and abs(n - round(n)) < 1e-6):
-                raise ValueError(f"Expected {label} to be a whole number >= 2, got {n!r}")
+                raise expected(f"ThesisConfig {label}", "a whole number >= 2", n)
         if abs(360.0 / self.fold_deg - round(360.0 / self.fold_deg)) > 1e-9:
-            raise ValueError(f"Expected fold_deg to divide 360, got {self.fold_deg!r}")
-        check_filter_setting(self.filter_setting)
-        if not (math.isfinite(self.max_rotation_deg) and 0 < self.max_rotation_deg <= 180):
-            raise ValueError(
-                f"Expected max_rotation_deg in (0, 180] degrees, got {self.max_rotation_deg!r}"
-            )
+            raise expected("ThesisConfig.fold_deg", "a divisor of 360", self.fold_deg)
+        object.__setattr__(
+            self,
+            "filter_setting",
+            check_filter_setting(self.filter_setting, "ThesisConfig.filter_setting"),
+        )
+        check_real_fields(self, ("max_rotation_deg",), low=0.0, high=180.0, low_open=True)
 
     @property
     def angle_bins(self) -> int:

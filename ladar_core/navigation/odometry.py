@@ -32,13 +32,13 @@ from __future__ import annotations
 import collections
 import dataclasses
 import math
-import numbers
 import types
 from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
 
+from ..checks import check_choice_field, check_integer_fields, check_real_fields
 from ..frames import compose, relative, wrap_angle
 from ..matchers.base import Matcher, MatchFailure, MatchResult, MotionPrior
 from ..matchers.registry import get_matcher_spec
@@ -175,32 +175,28 @@ class OdometryConfig:
     def __post_init__(self):
         if self.stride is not None and self.rate is not None:
             raise ValueError("Expected either a stride or a rate, not both")
-        if self.stride is not None and self.stride < 1:
-            raise ValueError(f"Expected a stride >= 1, got {self.stride!r}")
-        if self.rate is not None and not (math.isfinite(self.rate) and self.rate > 0):
-            raise ValueError(f"Expected a positive rate in Hz, got {self.rate!r}")
-        if not (self.prediction_sigma > 0 and self.prediction_sigma_rotation_deg > 0):
-            raise ValueError("Expected positive prediction standard deviations")
-        whole = isinstance(self.prediction_steps, numbers.Integral) and not isinstance(
-            self.prediction_steps, bool
+        check_integer_fields(self, ("stride",), low=1, optional=True)
+        check_real_fields(self, ("rate",), low=0.0, low_open=True, optional=True)
+        # Limits that inf switches off (a motion that never starts a keyframe, a prediction
+        # with no preference, a revisit at any distance).
+        limits = (
+            "keyframe_translation",
+            "keyframe_rotation_deg",
+            "revisit_rotation_deg",
+            "revisit_correction",
+            "revisit_correction_deg",
+            "prediction_sigma",
+            "prediction_sigma_rotation_deg",
         )
-        if not (whole and 1 <= self.prediction_steps <= 50):
-            raise ValueError(f"Expected prediction_steps in 1-50, got {self.prediction_steps!r}")
-        if self.revisit not in REVISIT_MODES:
-            raise ValueError(f"Expected revisit in {REVISIT_MODES}, got {self.revisit!r}")
-        turns_and_correction = (
-            self.revisit_rotation_deg,
-            self.revisit_correction,
-            self.revisit_correction_deg,
+        check_real_fields(self, limits, low=0.0, low_open=True, infinite=True)
+        check_real_fields(self, ("revisit_radius", "revisit_loop_factor"), low=0.0, infinite=True)
+        check_real_fields(self, ("keyframe_quality",), low=0.0, high=1.0)
+        check_real_fields(
+            self, ("rotation_window_deg",), low=0.0, low_open=True, infinite=True, optional=True
         )
-        if not (
-            self.revisit_radius >= 0
-            and self.revisit_loop_factor >= 0
-            and all(limit > 0 for limit in turns_and_correction)
-        ):
-            raise ValueError("Expected a non-negative revisit radius and positive revisit limits")
-        if not 0 <= self.deskew_passes <= 5:
-            raise ValueError(f"Expected deskew_passes in 0-5, got {self.deskew_passes!r}")
+        check_integer_fields(self, ("prediction_steps",), low=1, high=50)
+        check_choice_field(self, "revisit", REVISIT_MODES)
+        check_integer_fields(self, ("deskew_passes",), low=0, high=5)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

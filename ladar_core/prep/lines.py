@@ -45,6 +45,7 @@ import math
 
 import numpy as np
 
+from ..checks import check_integer_fields, check_real_fields, expected
 from ..scan import Scan
 from .line_fits import (
     _chi2_table,
@@ -65,7 +66,6 @@ from .line_fits import (
 __all__ = [
     "LineConfig",
     "LineSet",
-    "check_fields",
     "extract_lines",
     "window_fidelity",
 ]
@@ -118,49 +118,25 @@ class LineConfig:
     max_split_rounds: int = 12
 
     def __post_init__(self):
-        check_fields(self, ("range_sigma", "min_sigma", "gap_factor", "min_gap", "min_line_length"))
-        check_fields(self, ("fidelity_level", "fusion_alpha"), low=0.0, high=1.0, strict=True)
-        check_fields(self, ("window", "min_segment_points", "min_line_points"), low=3, integer=True)
-        check_fields(self, ("max_split_rounds",), integer=True)
-        if not self.range_sigma > 0 and not self.min_sigma > 0:
-            raise ValueError("Expected range_sigma or min_sigma to be positive")
-
-
-def check_fields(config, names, *, low=0.0, high=math.inf, strict=False, integer=False) -> None:
-    """Check numeric fields of a settings object.
-
-    Parameters
-    ----------
-    config : object
-    names : iterable of str
-        Attributes to check.
-    low, high : float
-        Bounds; each value must be finite (unless ``high`` is infinite and the value is) and in
-        ``[low, high]``, or in ``(low, high)`` when ``strict``.
-    integer : bool
-        The values must be whole numbers.
-
-    Raises
-    ------
-    ValueError
-        Naming the first field out of range.
-    """
-    for name in names:
-        value = getattr(config, name)
-        ok = isinstance(value, int | float | np.integer | np.floating) and not isinstance(
-            value, bool
+        check_real_fields(
+            self, ("range_sigma", "min_sigma", "gap_factor", "min_gap", "min_line_length"), low=0.0
         )
-        ok = ok and not math.isnan(value) and (math.isfinite(value) or math.isinf(high))
-        if ok and integer:
-            ok = float(value).is_integer()
-        if ok:
-            above = low < value if strict else low <= value
-            below = value <= high if math.isinf(high) or not strict else value < high
-            ok = above and below
-        if not ok:
-            kind = "a whole number" if integer else "a number"
-            bounds = f"({low}, {high})" if strict else f"[{low}, {high}]"
-            raise ValueError(f"Expected {name} to be {kind} in {bounds}, got {value!r}")
+        check_real_fields(
+            self,
+            ("fidelity_level", "fusion_alpha"),
+            low=0.0,
+            high=1.0,
+            low_open=True,
+            high_open=True,
+        )
+        check_integer_fields(self, ("window", "min_segment_points", "min_line_points"), low=3)
+        check_integer_fields(self, ("max_split_rounds",), low=0)
+        if not self.range_sigma > 0 and not self.min_sigma > 0:
+            raise expected(
+                "LineConfig.range_sigma or .min_sigma",
+                "positive",
+                (self.range_sigma, self.min_sigma),
+            )
 
 
 _DEFAULT = LineConfig()
