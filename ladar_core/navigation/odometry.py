@@ -84,10 +84,10 @@ class OdometryConfig:
     revisit : {"full-turn", "always", "never"}
         When a new keyframe is due, first try the stored keyframe nearest the current pose
         (needs ``keyframes``): with scanners whose scans close the full circle only (they see
-        the same walls from any heading nearby), with every scanner, or not at all. On the
-        half-circle Intel and ACES logs, revisiting made the relation error over spans up to
-        10 s worse by 14 and 18 % while the error over all relations fell by 49 and 1 %: the
-        default keeps the short-span accuracy there.
+        the same walls from any heading nearby), with every scanner, or not at all. A
+        half-circle scanner sees different walls from the same place at another heading, so by
+        default it does not revisit (chapter 11 of the book measures the choice on the public
+        logs).
     revisit_radius : float
         Largest distance, metres, between the current pose and a stored keyframe's to try it.
     revisit_rotation_deg : float

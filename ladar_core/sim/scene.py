@@ -21,7 +21,8 @@ Built-in scenes
     * main room 21 m (x) by 15 m (y), corner at the origin. Fig 4.2 draws the room with axis ticks
       up to about 20 m. A 15 m width is used rather than 14 m or 16 m so that the room's own
       parallel walls do not lie 2 m (half the thesis's 4 m modulo window) apart modulo 4 m, which
-      ties two translation peaks (see DESIGN.md, "the modulo window aliases"). With the office,
+      ties two translation peaks (the modulo window aliases: features half a window apart give
+      two equal peaks). With the office,
       some walls still do: x = 0 and x = 14, x = 7 and x = 21 are 14 m apart, 2 m modulo 4 m —
       as any real room may; the thesis-exact matcher meets the alias there;
     * the temporary office: portable walls enclosing x in [7, 14], y in [0, 8], standing against
