@@ -295,3 +295,18 @@ def test_evaluate_prints_na_for_what_a_one_pose_run_cannot_have(tmp_path):
     result = _ladar("evaluate", one, "--truth", truth)
     assert result.returncode == 0, result.stderr
     assert "position_drift_m_per_min: n/a" in result.stdout
+
+
+@pytest.mark.parametrize("text", ["[" * 100_000, "[1, 2]", '"a string"'])
+def test_json_files_that_are_no_object_are_one_line_errors(tmp_path, text):
+    from ladar_core.io import FileFormatError
+    from ladar_core.io.scene_json import read_scene
+    from ladar_core.io.sensor_json import read_sensor
+
+    path = tmp_path / "doc.json"
+    path.write_text(text)
+    for reader in (read_scene, read_sensor):
+        with pytest.raises(FileFormatError, match=r"not valid JSON|expected a JSON object") as info:
+            reader(path)
+        assert str(path) in str(info.value)
+        assert len(str(info.value).splitlines()) == 1

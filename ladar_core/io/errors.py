@@ -6,13 +6,21 @@ from __future__ import annotations
 import bz2
 import contextlib
 import gzip
+import json
 import os
 import tempfile
 import zlib
 from collections.abc import Iterable, Iterator
 from pathlib import Path
 
-__all__ = ["FileFormatError", "atomic_output", "check_outputs", "numbered_lines", "open_text"]
+__all__ = [
+    "FileFormatError",
+    "atomic_output",
+    "check_outputs",
+    "numbered_lines",
+    "open_text",
+    "read_json_object",
+]
 
 
 MAX_REASON = 200
@@ -251,3 +259,28 @@ def numbered_lines(path, handle) -> Iterator[tuple[int, str]]:
         raise FileFormatError(
             path, number + 1, f"compressed data ends or is corrupt after line {number} ({detail})"
         ) from None
+
+
+def read_json_object(path) -> tuple[dict, str]:
+    """The JSON object a (possibly compressed) file holds, and the text it was read from (to
+    find a field's line in).
+
+    Raises
+    ------
+    FileFormatError
+        Naming the file (and the line where the text stops being JSON): not JSON, nested too
+        deeply for the parser, or not an object.
+    FileNotFoundError
+        When the file does not exist.
+    """
+    with open_text(path) as handle:
+        text = handle.read()
+    try:
+        doc = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise FileFormatError(path, exc.lineno, f"not valid JSON: {exc.msg}") from None
+    except RecursionError:
+        raise FileFormatError(path, None, "not valid JSON: nested too deeply") from None
+    if not isinstance(doc, dict):
+        raise FileFormatError(path, None, f"expected a JSON object, got a {type(doc).__name__}")
+    return doc, text

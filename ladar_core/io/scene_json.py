@@ -8,7 +8,7 @@ import os
 
 from ..sim.scene import SCENE_SCHEMA, Scene2D
 from ..sim.scene3d import SCENE3D_SCHEMA, Scene3D
-from .errors import FileFormatError, open_text
+from .errors import FileFormatError, open_text, read_json_object
 
 __all__ = ["read_scene", "write_scene"]
 
@@ -26,16 +26,7 @@ def read_scene(path) -> Scene2D | Scene3D:
         ``ladar-scene-3d`` document of a known version, or describes an invalid scene.
     """
     path = os.fspath(path)
-    with open_text(path) as handle:
-        text = handle.read()
-    try:
-        doc = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise FileFormatError(path, exc.lineno, f"not valid JSON: {exc.msg}") from None
-    except RecursionError:
-        raise FileFormatError(path, None, "not valid JSON: nested too deeply") from None
-    if not isinstance(doc, dict):
-        raise FileFormatError(path, None, f"expected a JSON object, got a {type(doc).__name__}")
+    doc, _ = read_json_object(path)
     schema = doc.get("schema")
     if schema is not None and not isinstance(schema, str):
         raise FileFormatError(path, None, f"expected a 'schema' string, got {schema!r:.40}")

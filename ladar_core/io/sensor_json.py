@@ -42,7 +42,7 @@ from pathlib import Path
 from typing import Any
 
 from ..sim.sensors import FULL_TURN, SensorModel
-from .errors import FileFormatError, open_text
+from .errors import FileFormatError, open_text, read_json_object
 
 __all__ = [
     "SENSOR_SCHEMA",
@@ -239,12 +239,7 @@ def read_sensor(path: str | os.PathLike[str]) -> SensorModel:
         range; or the line where the text stops being JSON.
     """
     path = os.fspath(path)
-    with open_text(path) as handle:
-        text = handle.read()
-    try:
-        doc = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise FileFormatError(path, exc.lineno, f"not valid JSON: {exc.msg}") from None
+    doc, text = read_json_object(path)
     stem = Path(path).name.split(".json")[0] or "sensor"
     try:
         return sensor_from_dict(doc, name=stem)
