@@ -297,7 +297,7 @@ def test_evaluate_prints_na_for_what_a_one_pose_run_cannot_have(tmp_path):
     assert "position_drift_m_per_min: n/a" in result.stdout
 
 
-@pytest.mark.parametrize("text", ["[" * 100_000, "[1, 2]", '"a string"'])
+@pytest.mark.parametrize("text", ["[" * 100_000, "[1, 2]", '"a string"', "1" * 5000])
 def test_json_files_that_are_no_object_are_one_line_errors(tmp_path, text):
     from ladar_core.io import FileFormatError
     from ladar_core.io.scene_json import read_scene

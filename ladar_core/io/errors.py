@@ -281,6 +281,8 @@ def read_json_object(path) -> tuple[dict, str]:
         raise FileFormatError(path, exc.lineno, f"not valid JSON: {exc.msg}") from None
     except RecursionError:
         raise FileFormatError(path, None, "not valid JSON: nested too deeply") from None
+    except ValueError as exc:  # what json refuses beyond its syntax: a 5000-digit integer
+        raise FileFormatError(path, None, f"not valid JSON: {exc}") from None
     if not isinstance(doc, dict):
         raise FileFormatError(path, None, f"expected a JSON object, got a {type(doc).__name__}")
     return doc, text
