@@ -31,32 +31,14 @@ import time
 import traceback
 from pathlib import Path
 
-import numpy as np
-
 from . import __version__
-from .evaluation.catalog import resolve_scene, resolve_sensor, resolve_trajectory
-from .evaluation.metrics import relation_closures, relation_errors, run_errors
-from .io import (
-    FileFormatError,
-    read_carmen,
-    read_tum,
-    write_carmen,
-    write_tum,
-)
-from .io.errors import atomic_output, check_outputs
-from .io.relations import read_relations
-from .io.rosbag import read_rosbag_scans
-from .io.tum import quaternions_from_euler
-from .matchers import MATCHERS, REGISTRY, make_matcher
-from .navigation.loops import close_loops
-from .navigation.odometry import REVISIT_MODES, OdometryConfig, run_odometry
-from .scan import ScanSequence
-from .sim.scene import BUILTIN_SCENES, Scene2D
-from .sim.scene3d import Scene3D, extrude
-from .sim.sensors import SENSORS
-from .sim.simulate import simulate_run, simulate_run_3d
-from .sim.trajectory import BUILTIN_TRAJECTORIES
-from .vehicle import PROFILE_NAMES
+from .matchers.registry import MATCHERS, REGISTRY
+from .navigation.names import DEFAULT_REVISIT, REVISIT_MODES
+from .sim.names import BUILTIN_SCENE_NAMES, BUILTIN_TRAJECTORY_NAMES, SENSOR_NAMES
+from .vehicle.names import PROFILE_NAMES
+
+# Only what the parser needs is imported here (names, no numpy): ``ladar --help`` and a bad
+# argument answer at once; each command imports its modules when it runs.
 
 __all__ = ["main"]
 
@@ -65,11 +47,12 @@ class CommandError(Exception):
     """A problem to report in one line with exit status 2."""
 
 
-USER_ERRORS = (CommandError, FileFormatError, ValueError, OSError)
+USER_ERRORS = (CommandError, ValueError, OSError)
 """What the commands report as the user's problem (exit status 2): a bad argument or option
 (:class:`CommandError`, and the ``ValueError`` the library documents for arguments it refuses), a
-file that cannot be read as its format (:class:`~ladar_core.io.FileFormatError`), a file that
-cannot be opened or written (``OSError``). Anything else is an internal error (exit status 3)."""
+file that cannot be read as its format (:class:`~ladar_core.io.FileFormatError`, a
+``ValueError``), a file that cannot be opened or written (``OSError``). Anything else is an
+internal error (exit status 3)."""
 
 USAGE_ERROR, INTERNAL_ERROR = 2, 3
 
@@ -124,6 +107,16 @@ def _quoted(text: str, limit: int = 40) -> str:
 
 
 def _cmd_simulate(args) -> int:
+    import numpy as np
+
+    from .evaluation.catalog import resolve_scene, resolve_sensor, resolve_trajectory
+    from .io import write_carmen, write_tum
+    from .io.errors import check_outputs
+    from .io.tum import quaternions_from_euler
+    from .sim.scene import Scene2D
+    from .sim.scene3d import Scene3D, extrude
+    from .sim.simulate import simulate_run, simulate_run_3d
+
     check_outputs([args.output, args.truth], inputs=[args.scene, args.trajectory, args.sensor])
     scene = resolve_scene(args.scene)
     trajectory = resolve_trajectory(args.trajectory, args.mode)
@@ -176,8 +169,13 @@ _CARMEN_ONLY = ("fov_deg", "max_range")
 _BAG_ONLY = ("topic", "order")
 
 
-def _read_scans(args) -> ScanSequence:
+def _read_scans(args):
     """The scans of a CARMEN log or a ROS bag, bad records skipped and reported."""
+    import numpy as np
+
+    from .io import read_carmen
+    from .io.rosbag import read_rosbag_scans
+
     bag = _is_bag(args.log)
     for name in _CARMEN_ONLY if bag else _BAG_ONLY:
         if getattr(args, name) is not None:
@@ -211,6 +209,15 @@ def _read_scans(args) -> ScanSequence:
 
 
 def _cmd_odometry(args) -> int:
+    import numpy as np
+
+    from .io import write_tum
+    from .io.errors import check_outputs
+    from .matchers.registry import make_matcher
+    from .navigation.loops import close_loops
+    from .navigation.odometry import OdometryConfig, run_odometry
+    from .scan import ScanSequence
+
     _check_png(args.map, "--map")
     check_outputs([args.output, args.map], inputs=[args.log])
     scans = _read_scans(args)
@@ -270,6 +277,11 @@ def _cmd_odometry(args) -> int:
 
 
 def _cmd_evaluate(args) -> int:
+    from .evaluation.metrics import relation_closures, relation_errors, run_errors
+    from .io import read_tum
+    from .io.errors import check_outputs
+    from .io.relations import read_relations
+
     _check_png(args.plot, "--plot")
     check_outputs([args.plot], inputs=[args.estimate, args.relations, args.truth])
     estimate = read_tum(args.estimate)
@@ -352,6 +364,8 @@ def _figure(width: float, height: float):
 
 
 def _save_png(figure, path: Path) -> None:
+    from .io.errors import atomic_output
+
     with atomic_output(path) as temporary:
         figure.savefig(temporary, format="png")
 
@@ -384,6 +398,7 @@ def _write_evaluation_plot(args, errors, estimate, truth) -> None:
     """Against a truth: the estimate on it and the errors along the run; against relations:
     each relation's errors at its first stamp."""
     import matplotlib as mpl
+    import numpy as np
 
     from .plotting import BOOK_STYLE, plot_relation_errors, plot_run_against_truth, plot_run_errors
 
@@ -422,6 +437,8 @@ def _write_evaluation_plot(args, errors, estimate, truth) -> None:
 
 def _shown(value, decimals: int | None = None) -> str:
     """A report's number for people: fixed decimals (or 6 significant digits); n/a for none."""
+    import numpy as np
+
     if value is None or (isinstance(value, float) and not math.isfinite(value)):
         return "n/a"
     if isinstance(value, int | np.integer):
@@ -431,6 +448,8 @@ def _shown(value, decimals: int | None = None) -> str:
 
 def _finite_or_null(value):
     """``value`` with every non-finite float replaced by ``None`` (JSON has no NaN)."""
+    import numpy as np
+
     if isinstance(value, dict):
         return {key: _finite_or_null(item) for key, item in value.items()}
     if isinstance(value, list | tuple):
@@ -498,12 +517,12 @@ def _parser() -> argparse.ArgumentParser:
     sim.add_argument(
         "--scene",
         required=True,
-        help=f"built-in ({', '.join(BUILTIN_SCENES)}) or a scene JSON file",
+        help=f"built-in ({', '.join(BUILTIN_SCENE_NAMES)}) or a scene JSON file",
     )
     sim.add_argument(
         "--trajectory",
         required=True,
-        help=f"built-in ({', '.join(BUILTIN_TRAJECTORIES)}), quadrotor profile "
+        help=f"built-in ({', '.join(BUILTIN_TRAJECTORY_NAMES)}), quadrotor profile "
         f"({', '.join(PROFILE_NAMES)}), several of one kind joined by '+' (flown one after the "
         "other), or a t,x,y,yaw CSV file",
     )
@@ -511,8 +530,8 @@ def _parser() -> argparse.ArgumentParser:
         "--sensor",
         default="ld-oem-1000",
         metavar="NAME|FILE.json",
-        help=f"built-in sensor model ({', '.join(sorted(SENSORS))}; default: ld-oem-1000) or a "
-        "sensor JSON file (schema ladar-sensor: field of view, angular resolution, min/max "
+        help=f"built-in sensor model ({', '.join(sorted(SENSOR_NAMES))}; default: ld-oem-1000) or "
+        "a sensor JSON file (schema ladar-sensor: field of view, angular resolution, min/max "
         "range, range noise, scan rate; see ladar_core.io.sensor_json)",
     )
     sim.add_argument(
@@ -637,7 +656,7 @@ def _parser() -> argparse.ArgumentParser:
     odo.add_argument(
         "--revisit",
         choices=REVISIT_MODES,
-        default=OdometryConfig.revisit,
+        default=DEFAULT_REVISIT,
         help="take stored keyframes up again when the scanner comes back near them: with "
         "full-circle scans only (default), always, or never (the thesis method holds no "
         "keyframes and never revisits)",

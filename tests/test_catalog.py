@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import inspect
+
 import numpy as np
 import pytest
 
@@ -99,8 +101,11 @@ def test_the_trials_and_the_command_resolve_through_the_catalog():
     assert (trial.scene, trial.trajectory) == ("hallway", "profile1+profile3")
     assert not hasattr(cli, "_scene") and not hasattr(cli, "_trajectory")
     assert not hasattr(cli, "_sensor")
-    assert cli.resolve_scene is resolve_scene and cli.resolve_trajectory is resolve_trajectory
-    assert cli.resolve_sensor is resolve_sensor
+    # cli imports its commands' modules when they run (a quick --help): the resolvers too
+    simulate = inspect.getsource(cli._cmd_simulate)
+    assert "from .evaluation.catalog import resolve_scene, resolve_sensor, resolve_trajectory" in (
+        simulate
+    )
     assert Trial(sensor=" LMS_200 ").sensor == "lms-200"
 
 

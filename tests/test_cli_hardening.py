@@ -255,7 +255,9 @@ def test_an_internal_error_is_reported_as_such(monkeypatch, capsys, small_log, t
     def broken(*args, **kwargs):
         raise IndexError("index 7 is out of bounds")
 
-    monkeypatch.setattr(cli, "run_odometry", broken)
+    import ladar_core.navigation.odometry as odometry
+
+    monkeypatch.setattr(odometry, "run_odometry", broken)  # the command imports it when it runs
     status = cli.main(["odometry", str(small_log), "-o", str(tmp_path / "o.tum")])
     err = capsys.readouterr().err
     assert status == cli.INTERNAL_ERROR == 3

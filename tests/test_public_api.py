@@ -76,8 +76,9 @@ def test_importing_the_package_imports_neither_numba_nor_matplotlib():
 
 
 def test_a_public_name_imports_what_it_needs_on_first_use():
-    """The check above is not vacuous: asking for a matcher does import numba."""
-    loaded = _modules_after("import ladar_core\nladar_core.make_matcher")
+    """The check above is not vacuous: making a matcher does import numba (the registry names
+    its classes and imports them when one is made)."""
+    loaded = _modules_after("import ladar_core\nladar_core.make_matcher('histogram')")
     assert "numba" in loaded
 
 

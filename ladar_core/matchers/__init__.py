@@ -13,20 +13,53 @@ name           matcher
 
 An unusable match says why as a :class:`MatchFailure`; each matcher's intermediate results are
 a dataclass of :mod:`.diagnostics`.
+
+The names below are imported on first use (PEP 562): ``import ladar_core.matchers`` and the
+registry's names and descriptions need no numba.
 """
 
-from .base import Matcher, MatchFailure, MatchResult, MotionPrior
-from .diagnostics import (
-    Diagnostics,
-    HistogramDiagnostics,
-    IcpDiagnostics,
-    LineDiagnostics,
-    ThesisDiagnostics,
-)
-from .histogram import HistogramConfig, HistogramMatcher
-from .lines import LineMatcher, LineMatcherConfig
-from .registry import MATCHERS, REGISTRY, MatcherSpec, get_matcher_spec, make_matcher
-from .thesis import ThesisConfig, ThesisHistogramMatcher
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .base import Matcher, MatchFailure, MatchResult, MotionPrior
+    from .diagnostics import (
+        Diagnostics,
+        HistogramDiagnostics,
+        IcpDiagnostics,
+        LineDiagnostics,
+        ThesisDiagnostics,
+    )
+    from .histogram import HistogramConfig, HistogramMatcher
+    from .lines import LineMatcher, LineMatcherConfig
+    from .registry import MATCHERS, REGISTRY, MatcherSpec, get_matcher_spec, make_matcher
+    from .thesis import ThesisConfig, ThesisHistogramMatcher
+
+_PUBLIC = {
+    "Matcher": "ladar_core.matchers.base",
+    "MatchFailure": "ladar_core.matchers.base",
+    "MatchResult": "ladar_core.matchers.base",
+    "MotionPrior": "ladar_core.matchers.base",
+    "Diagnostics": "ladar_core.matchers.diagnostics",
+    "HistogramDiagnostics": "ladar_core.matchers.diagnostics",
+    "IcpDiagnostics": "ladar_core.matchers.diagnostics",
+    "LineDiagnostics": "ladar_core.matchers.diagnostics",
+    "ThesisDiagnostics": "ladar_core.matchers.diagnostics",
+    "HistogramConfig": "ladar_core.matchers.histogram",
+    "HistogramMatcher": "ladar_core.matchers.histogram",
+    "LineMatcher": "ladar_core.matchers.lines",
+    "LineMatcherConfig": "ladar_core.matchers.lines",
+    "MATCHERS": "ladar_core.matchers.registry",
+    "REGISTRY": "ladar_core.matchers.registry",
+    "MatcherSpec": "ladar_core.matchers.registry",
+    "get_matcher_spec": "ladar_core.matchers.registry",
+    "make_matcher": "ladar_core.matchers.registry",
+    "ThesisConfig": "ladar_core.matchers.thesis",
+    "ThesisHistogramMatcher": "ladar_core.matchers.thesis",
+}
+"""Each public name and the module it lives in (imported on first use)."""
 
 __all__ = [
     "MATCHERS",
@@ -50,3 +83,17 @@ __all__ = [
     "get_matcher_spec",
     "make_matcher",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """A public name, imported from its module the first time it is asked for (PEP 562)."""
+    module = _PUBLIC.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value  # the next look-up is an ordinary one
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_PUBLIC})

@@ -3,20 +3,20 @@
 
 Each :class:`MatcherSpec` names the matcher class, its settings class, a one-line description,
 and the settings it is built with (``icp-point`` is the ICP matcher with point-to-point ICP).
+The classes are named by where they live (``"module:Class"``) and imported on first use, so the
+names and descriptions (``ladar --help``) come without numba or Open3D.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import types
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from .base import Matcher
-from .histogram import HistogramConfig, HistogramMatcher
-from .icp import IcpConfig, IcpMatcher
-from .lines import LineMatcher, LineMatcherConfig
-from .thesis import ThesisConfig, ThesisHistogramMatcher
+if TYPE_CHECKING:
+    from .base import Matcher
 
 __all__ = ["MATCHERS", "REGISTRY", "MatcherSpec", "get_matcher_spec", "make_matcher"]
 
@@ -29,11 +29,11 @@ class MatcherSpec:
     ----------
     name : str
         Its name (``--method``), lower case.
-    matcher_class : type
-        The :class:`~ladar_core.matchers.base.Matcher` subclass.
-    config_class : type
-        Its settings dataclass: the keyword settings :meth:`make` takes are its fields (the
-        ``lines`` matcher also takes those of :class:`~ladar_core.prep.lines.LineConfig`).
+    matcher_path : str
+        Where the :class:`~ladar_core.matchers.base.Matcher` subclass lives,
+        ``"module:Class"`` (:attr:`matcher_class` imports it).
+    config_path : str
+        Where its settings dataclass lives, ``"module:Class"`` (:attr:`config_class`).
     description : str
         One line for ``--help``.
     fixed : mapping
@@ -41,13 +41,24 @@ class MatcherSpec:
     """
 
     name: str
-    matcher_class: type
-    config_class: type
+    matcher_path: str
+    config_path: str
     description: str
     fixed: Mapping[str, Any] = dataclasses.field(default_factory=dict)
 
     def __post_init__(self):
         object.__setattr__(self, "fixed", types.MappingProxyType(dict(self.fixed)))
+
+    @property
+    def matcher_class(self) -> type[Matcher]:
+        """The :class:`~ladar_core.matchers.base.Matcher` subclass (imported on first use)."""
+        return _resolve(self.matcher_path)
+
+    @property
+    def config_class(self) -> type:
+        """Its settings dataclass: the keyword settings :meth:`make` takes are its fields (the
+        ``lines`` matcher also takes those of :class:`~ladar_core.prep.lines.LineConfig`)."""
+        return _resolve(self.config_path)
 
     @property
     def takes_filter(self) -> bool:
@@ -66,40 +77,46 @@ class MatcherSpec:
         return self.matcher_class(**self.fixed, **settings)
 
 
+def _resolve(path: str) -> type:
+    """The class at ``"module:Class"``, its module imported if it is not yet."""
+    module, _, name = path.partition(":")
+    return getattr(importlib.import_module(module), name)
+
+
 REGISTRY: Mapping[str, MatcherSpec] = types.MappingProxyType(
     {
         spec.name: spec
         for spec in (
             MatcherSpec(
                 "thesis",
-                ThesisHistogramMatcher,
-                ThesisConfig,
+                "ladar_core.matchers.thesis:ThesisHistogramMatcher",
+                "ladar_core.matchers.thesis:ThesisConfig",
                 "the thesis's histogram correlation (section 3.3) exactly as written",
             ),
             MatcherSpec(
                 "histogram",
-                HistogramMatcher,
-                HistogramConfig,
+                "ladar_core.matchers.histogram:HistogramMatcher",
+                "ladar_core.matchers.histogram:HistogramConfig",
                 "the improved histogram correlation",
             ),
             MatcherSpec(
                 "icp",
-                IcpMatcher,
-                IcpConfig,
+                "ladar_core.matchers.icp:IcpMatcher",
+                "ladar_core.matchers.icp:IcpConfig",
                 "Open3D point-to-plane ICP",
                 {"method": "point_to_plane"},
             ),
             MatcherSpec(
                 "icp-point",
-                IcpMatcher,
-                IcpConfig,
+                "ladar_core.matchers.icp:IcpMatcher",
+                "ladar_core.matchers.icp:IcpConfig",
                 "Open3D point-to-point ICP",
                 {"method": "point_to_point"},
             ),
             MatcherSpec(
                 "lines",
-                LineMatcher,
-                LineMatcherConfig,
+                "ladar_core.matchers.lines:LineMatcher",
+                "ladar_core.matchers.lines:LineMatcherConfig",
                 "paired Hough lines (section 4.2.3)",
             ),
         )

@@ -45,6 +45,7 @@ from ..matchers.registry import get_matcher_spec
 from ..prep.deskew import deskew
 from ..prep.levelling import level_scan
 from ..scan import Scan
+from .names import DEFAULT_REVISIT, REVISIT_MODES
 
 __all__ = [
     "REVISIT_MODES",
@@ -55,7 +56,6 @@ __all__ = [
     "select_scans",
 ]
 
-REVISIT_MODES = ("full-turn", "always", "never")
 
 THESIS_SETTINGS = types.MappingProxyType({"keyframes": False, "predict": False, "deskew_passes": 0})
 """The thesis's odometry (:meth:`OdometryConfig.for_matcher` ``("thesis")``): each scan matched
@@ -138,7 +138,7 @@ class OdometryConfig:
     keyframe_translation: float = 0.3
     keyframe_rotation_deg: float = 10.0
     keyframe_quality: float = 0.3
-    revisit: str = "full-turn"
+    revisit: str = DEFAULT_REVISIT
     revisit_radius: float = 3.0
     revisit_rotation_deg: float = 10.0
     revisit_correction: float = 0.1

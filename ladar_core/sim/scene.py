@@ -48,6 +48,8 @@ from importlib.resources.abc import Traversable
 
 import numpy as np
 
+from .names import BUILTIN_SCENE_NAMES
+
 __all__ = [
     "BUILTIN_SCENES",
     "MAX_COORDINATE",
@@ -286,7 +288,7 @@ def _hallway() -> Scene2D:
     )
 
 
-BUILTIN_SCENES = {"room100": _room100, "ant": _ant, "hallway": _hallway}
+BUILTIN_SCENES = dict(zip(BUILTIN_SCENE_NAMES, (_room100, _ant, _hallway), strict=True))
 
 
 def builtin_scene(name: str) -> Scene2D:

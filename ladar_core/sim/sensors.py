@@ -27,6 +27,7 @@ import numpy as np
 
 from ..checks import check_real_fields
 from ..frames import TWO_PI
+from .names import SENSOR_NAMES
 
 __all__ = ["SENSORS", "SensorModel", "get_sensor"]
 
@@ -134,63 +135,66 @@ def _deg(value: float) -> float:
     return math.radians(value)
 
 
-SENSORS: dict[str, SensorModel] = {
-    model.name: model
-    for model in (
-        SensorModel(
-            name="ld-oem-1000",
-            description="SICK LD-OEM 1000 (the thesis's scanner)",
-            field_of_view=FULL_TURN,
-            angular_resolution=_deg(0.5),
-            start_angle=0.0,
-            max_range=100.0,
-            min_range=0.5,
-            scan_rate=10.0,
-            range_sigma=0.025,
-            systematic_error=0.038,
-            range_resolution=0.0039,
+SENSORS: dict[str, SensorModel] = dict(
+    zip(
+        SENSOR_NAMES,
+        (
+            SensorModel(
+                name=SENSOR_NAMES[0],  # ld-oem-1000
+                description="SICK LD-OEM 1000 (the thesis's scanner)",
+                field_of_view=FULL_TURN,
+                angular_resolution=_deg(0.5),
+                start_angle=0.0,
+                max_range=100.0,
+                min_range=0.5,
+                scan_rate=10.0,
+                range_sigma=0.025,
+                systematic_error=0.038,
+                range_resolution=0.0039,
+            ),
+            SensorModel(
+                name=SENSOR_NAMES[1],  # lms-200
+                description="SICK LMS-200 (the Intel and ACES logs)",
+                field_of_view=_deg(180.0),
+                angular_resolution=_deg(1.0),
+                start_angle=_deg(-90.0),
+                max_range=80.0,
+                min_range=0.0,
+                scan_rate=75.0,
+                range_sigma=0.005,
+                systematic_error=0.015,
+                range_resolution=0.01,
+            ),
+            SensorModel(
+                name=SENSOR_NAMES[2],  # lms-100
+                description="SICK LMS-100",
+                field_of_view=_deg(270.0),
+                angular_resolution=_deg(0.5),
+                start_angle=_deg(-135.0),
+                max_range=18.0,
+                min_range=0.5,
+                scan_rate=50.0,
+                range_sigma=0.012,
+                systematic_error=0.030,
+                range_resolution=0.001,
+            ),
+            SensorModel(
+                name=SENSOR_NAMES[3],  # urg-04lx
+                description="Hokuyo URG-04LX",
+                field_of_view=_deg(681 * 360.0 / 1024.0),
+                angular_resolution=_deg(360.0 / 1024.0),
+                start_angle=_deg(-681 * 180.0 / 1024.0),
+                max_range=4.0,
+                min_range=0.02,
+                scan_rate=10.0,
+                range_sigma=0.010,
+                systematic_error=0.010,
+                range_resolution=0.001,
+            ),
         ),
-        SensorModel(
-            name="lms-200",
-            description="SICK LMS-200 (the Intel and ACES logs)",
-            field_of_view=_deg(180.0),
-            angular_resolution=_deg(1.0),
-            start_angle=_deg(-90.0),
-            max_range=80.0,
-            min_range=0.0,
-            scan_rate=75.0,
-            range_sigma=0.005,
-            systematic_error=0.015,
-            range_resolution=0.01,
-        ),
-        SensorModel(
-            name="lms-100",
-            description="SICK LMS-100",
-            field_of_view=_deg(270.0),
-            angular_resolution=_deg(0.5),
-            start_angle=_deg(-135.0),
-            max_range=18.0,
-            min_range=0.5,
-            scan_rate=50.0,
-            range_sigma=0.012,
-            systematic_error=0.030,
-            range_resolution=0.001,
-        ),
-        SensorModel(
-            name="urg-04lx",
-            description="Hokuyo URG-04LX",
-            field_of_view=_deg(681 * 360.0 / 1024.0),
-            angular_resolution=_deg(360.0 / 1024.0),
-            start_angle=_deg(-681 * 180.0 / 1024.0),
-            max_range=4.0,
-            min_range=0.02,
-            scan_rate=10.0,
-            range_sigma=0.010,
-            systematic_error=0.010,
-            range_resolution=0.001,
-        ),
+        strict=True,
     )
-}
+)
 
 
 def get_sensor(name: str) -> SensorModel:

@@ -32,6 +32,7 @@ import math
 import numpy as np
 
 from ..frames import check_attitudes, check_poses, wrap_angle
+from .names import BUILTIN_TRAJECTORY_NAMES
 
 __all__ = [
     "BUILTIN_TRAJECTORIES",
@@ -343,16 +344,20 @@ def _ant_loop() -> Trajectory2D:
     return trajectory_from_waypoints(outbound + inbound, speed=1.0, name="ant-loop")
 
 
-BUILTIN_TRAJECTORIES = {
-    "ant-loop": _ant_loop,
-    "ant-hover": lambda: stationary((3.5, 6.0, math.radians(30.0)), 10.0, name="ant-hover"),
-    "hallway-walk": lambda: trajectory_from_waypoints(
-        [(10.0, 1.25), (70.0, 1.25)], speed=1.0, corner_rounding=0, name="hallway-walk"
-    ),
-    "room100-point": lambda: stationary(
-        (10.0, 10.0, math.radians(-45.0)), 1.0, name="room100-point"
-    ),
-}
+BUILTIN_TRAJECTORIES = dict(
+    zip(
+        BUILTIN_TRAJECTORY_NAMES,
+        (
+            _ant_loop,
+            lambda: stationary((3.5, 6.0, math.radians(30.0)), 10.0, name="ant-hover"),
+            lambda: trajectory_from_waypoints(
+                [(10.0, 1.25), (70.0, 1.25)], speed=1.0, corner_rounding=0, name="hallway-walk"
+            ),
+            lambda: stationary((10.0, 10.0, math.radians(-45.0)), 1.0, name="room100-point"),
+        ),
+        strict=True,
+    )
+)
 
 
 def builtin_trajectory(name: str) -> Trajectory2D:

@@ -34,38 +34,80 @@ simulator is not published, so this package stands in for it. What is where:
   designs Profiles 1-4 and writes their command files.
 
 The names below are those a user needs; each module's ``__all__`` lists the rest.
+
+They are imported on first use (PEP 562): :data:`PROFILE_NAMES` needs no numpy.
 """
 
-from .builtin_profiles import (
-    CACHE_ENV,
-    PROFILE_NAMES,
-    builtin_profile,
-    profile_commands,
-    profile_file,
-)
-from .clearance import check_clearance, flight_summary, wall_clearance
-from .commands import COMMAND_COLUMNS, CommandSeries, read_commands, write_commands
-from .control import AttitudeController, PositionController
-from .design import (
-    PROFILE_DESIGN,
-    PROFILE_SHIFT,
-    PROFILE_WAYPOINTS,
-    FlightReference,
-    design_commands,
-    design_profiles,
-    reference_from_waypoints,
-    write_profiles,
-)
-from .dynamics import (
-    STATE_FIELDS,
-    Flight,
-    allocation_matrix,
-    hover_state,
-    simulate_flight,
-    simulate_flights,
-    state_derivative,
-)
-from .params import QuadrotorParams
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .builtin_profiles import (
+        CACHE_ENV,
+        PROFILE_NAMES,
+        builtin_profile,
+        profile_commands,
+        profile_file,
+    )
+    from .clearance import check_clearance, flight_summary, wall_clearance
+    from .commands import COMMAND_COLUMNS, CommandSeries, read_commands, write_commands
+    from .control import AttitudeController, PositionController
+    from .design import (
+        PROFILE_DESIGN,
+        PROFILE_SHIFT,
+        PROFILE_WAYPOINTS,
+        FlightReference,
+        design_commands,
+        design_profiles,
+        reference_from_waypoints,
+        write_profiles,
+    )
+    from .dynamics import (
+        STATE_FIELDS,
+        Flight,
+        allocation_matrix,
+        hover_state,
+        simulate_flight,
+        simulate_flights,
+        state_derivative,
+    )
+    from .params import QuadrotorParams
+
+_PUBLIC = {
+    "CACHE_ENV": "ladar_core.vehicle.builtin_profiles",
+    "PROFILE_NAMES": "ladar_core.vehicle.names",
+    "builtin_profile": "ladar_core.vehicle.builtin_profiles",
+    "profile_commands": "ladar_core.vehicle.builtin_profiles",
+    "profile_file": "ladar_core.vehicle.builtin_profiles",
+    "check_clearance": "ladar_core.vehicle.clearance",
+    "flight_summary": "ladar_core.vehicle.clearance",
+    "wall_clearance": "ladar_core.vehicle.clearance",
+    "COMMAND_COLUMNS": "ladar_core.vehicle.commands",
+    "CommandSeries": "ladar_core.vehicle.commands",
+    "read_commands": "ladar_core.vehicle.commands",
+    "write_commands": "ladar_core.vehicle.commands",
+    "AttitudeController": "ladar_core.vehicle.control",
+    "PositionController": "ladar_core.vehicle.control",
+    "PROFILE_DESIGN": "ladar_core.vehicle.design",
+    "PROFILE_SHIFT": "ladar_core.vehicle.design",
+    "PROFILE_WAYPOINTS": "ladar_core.vehicle.design",
+    "FlightReference": "ladar_core.vehicle.design",
+    "design_commands": "ladar_core.vehicle.design",
+    "design_profiles": "ladar_core.vehicle.design",
+    "reference_from_waypoints": "ladar_core.vehicle.design",
+    "write_profiles": "ladar_core.vehicle.design",
+    "STATE_FIELDS": "ladar_core.vehicle.dynamics",
+    "Flight": "ladar_core.vehicle.dynamics",
+    "allocation_matrix": "ladar_core.vehicle.dynamics",
+    "hover_state": "ladar_core.vehicle.dynamics",
+    "simulate_flight": "ladar_core.vehicle.dynamics",
+    "simulate_flights": "ladar_core.vehicle.dynamics",
+    "state_derivative": "ladar_core.vehicle.dynamics",
+    "QuadrotorParams": "ladar_core.vehicle.params",
+}
+"""Each public name and the module it lives in (imported on first use)."""
 
 __all__ = [
     "CACHE_ENV",
@@ -99,3 +141,17 @@ __all__ = [
     "write_commands",
     "write_profiles",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """A public name, imported from its module the first time it is asked for (PEP 562)."""
+    module = _PUBLIC.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value  # the next look-up is an ordinary one
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_PUBLIC})

@@ -47,11 +47,10 @@ from .dynamics import (
     _simulate_states,
     _step_plan,
 )
+from .names import PROFILE_NAMES
 from .params import QuadrotorParams
 
 __all__ = ["CACHE_ENV", "PROFILE_NAMES", "builtin_profile", "profile_commands", "profile_file"]
-
-PROFILE_NAMES = ("profile1", "profile2", "profile3", "profile4")
 
 CACHE_ENV = "LADAR_CACHE_DIR"  # the environment variable naming the on-disk cache directory
 
