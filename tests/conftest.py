@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import pytest
@@ -9,6 +10,9 @@ import pytest
 from ladar_core.io import datasets
 
 ROOT = Path(__file__).resolve().parent.parent
+# The chapters' support modules (book/support/<chapter>.py), as the chapters import them.
+if str(ROOT / "book") not in sys.path:
+    sys.path.insert(0, str(ROOT / "book"))
 
 
 def _radish(name: str) -> Path:
