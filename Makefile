@@ -47,18 +47,23 @@ test: $(STAMP)
 
 chapters: $(EXECUTED)
 
+# The chapters run in book/, so RESULTS_DIR is given relative to it: the injected parameter cell
+# (kept in the notebook the HTML offers for download) names no directory of this machine.
 $(OUT)/notebooks/%.ipynb: book/%.py $(PKG_SOURCES) $(STAMP)
 	@mkdir -p $(@D) $(OUT)/results
 	$(BIN)/jupytext --to ipynb --output - $< | \
 		$(CACHE_ENV) $(BIN)/papermill - $@ --cwd book --kernel python3 --progress-bar \
-		-p QUICK $(if $(filter quick,$(MODE)),True,False) -p RESULTS_DIR $(abspath $(OUT)/results)
+		-p QUICK $(if $(filter quick,$(MODE)),True,False) -p RESULTS_DIR ../$(OUT)/results
 
 $(FRONT): $(EXECUTED) data/thesis_targets.md
 
+# The book's source: the configuration, its CSS (_static) and Sphinx extension (_ext), and the
+# executed notebooks with their parameter cells tagged remove-cell (book/prepare_notebooks.py).
 book: $(EXECUTED) $(FRONT)
 	@rm -rf $(OUT)/book-src && mkdir -p $(OUT)/book-src
-	cp book/_config.yml book/_toc.yml $(OUT)/book-src/
+	cp -r book/_config.yml book/_toc.yml book/_static book/_ext $(OUT)/book-src/
 	cp $(EXECUTED) $(FRONT) $(OUT)/book-src/
+	$(BIN)/python book/prepare_notebooks.py $(OUT)/book-src/*.ipynb
 	$(BIN)/jupyter-book build $(OUT)/book-src --path-output $(OUT)/jb --warningiserror --keep-going
 	@rm -rf build/html && cp -r $(OUT)/jb/_build/html build/html
 	@echo "book: $(abspath build/html/index.html)"
