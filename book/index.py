@@ -81,15 +81,19 @@ display(
 
 
 # %% tags=["remove-input"]
+# The chapter as its number (the table has to fit the page's column; its CSS class, from
+# book/_static/book.css, lets the text wrap in its cells).
 order = {ref: i for i, ref in enumerate(targets)}
 table = (
     summary.assign(_order=summary["ref"].map(order).fillna(len(order)))
     .sort_values(["_order", "chapter"], kind="stable")
     .drop(columns="_order")
-    .rename(columns={"note": "why it differs / what stands in"})
+    .assign(chapter=lambda rows: rows["chapter"].str.split("_").str[0])
+    .rename(columns={"chapter": "ch.", "note": "why it differs / what stands in"})
 )
 (
     table.style.hide(axis="index")
+    .set_table_attributes('class="reproduction"')
     .map(lambda status: "font-weight: bold", subset=["status"])
     .set_properties(**{"text-align": "left", "vertical-align": "top"})
 )
