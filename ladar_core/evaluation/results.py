@@ -19,6 +19,7 @@ import numpy as np
 __all__ = [
     "STATUSES",
     "collect_reproduction",
+    "format_mean_sd",
     "read_results",
     "reproduction_row",
     "target_refs",
@@ -43,6 +44,28 @@ def _plain(value):
     if isinstance(value, float) and not math.isfinite(value):
         return None
     return value
+
+
+def format_mean_sd(mean: float, sd: float | None, *, digits: int = 1, unit: str = "") -> str:
+    """A mean and its σ as text: ``"1.2 ± 0.3 cm"``.
+
+    Parameters
+    ----------
+    mean : float
+        ``"n/a"`` when not finite.
+    sd : float or None
+        Left out (``"1.2 cm"``) when None or not finite: no spread to show (one trial).
+    digits : int
+        Decimals of both.
+    unit : str
+        Appended after a space when given.
+    """
+    if mean is None or not math.isfinite(mean):
+        return "n/a"
+    text = f"{mean:.{digits}f}"
+    if sd is not None and math.isfinite(sd):
+        text += f" ± {sd:.{digits}f}"
+    return f"{text} {unit}" if unit else text
 
 
 def write_results(directory, chapter: str, results: dict) -> Path:

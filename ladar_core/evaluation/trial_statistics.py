@@ -2,7 +2,9 @@
 (:func:`summarize`) and at its end (:func:`final_errors`), the trials whose heading error
 jumped by a wrongly picked quarter or half turn (:func:`heading_failures`), and the errors in
 the navigation frame (:func:`in_navigation_frame`: the room's axes, as the thesis's figures give
-them).
+them). One setting's rows (:func:`select_rows`), its final errors in centimetres and degrees
+(:func:`final_summary`) and a table of such summaries (:func:`summary_table`) are what the
+book's chapters show.
 """
 
 from __future__ import annotations
@@ -18,10 +20,14 @@ from ..frames import compose, wrap_angle
 from .trials import ERROR_COLUMNS
 
 __all__ = [
+    "SUMMARY_LABELS",
     "final_errors",
+    "final_summary",
     "heading_failures",
     "in_navigation_frame",
+    "select_rows",
     "summarize",
+    "summary_table",
 ]
 
 
@@ -225,3 +231,180 @@ def in_navigation_frame(frame: pd.DataFrame, start_poses: Mapping) -> pd.DataFra
         columns.update({f"x_{kind}": placed[:, 0], f"y_{kind}": placed[:, 1]})
         columns[f"heading_{kind}"] = placed[:, 2]
     return frame.assign(**columns)
+
+
+def select_rows(frame: pd.DataFrame, **columns) -> pd.DataFrame:
+    """The rows of ``frame`` whose columns equal the given values.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        Any frame with the named columns.
+    **columns
+        Column name to value; a float value matches by :func:`numpy.isclose`, anything else by
+        equality.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The matching rows, in their order in ``frame``.
+
+    Raises
+    ------
+    KeyError
+        Naming the columns that ``frame`` lacks, or the values when no row matches.
+    """
+    missing = [c for c in columns if c not in frame.columns]
+    if missing:
+        raise KeyError(f"no column {', '.join(map(repr, missing))}; columns: {list(frame.columns)}")
+    keep = np.ones(len(frame), dtype=bool)
+    for name, value in columns.items():
+        column = frame[name]
+        if isinstance(value, numbers.Real) and not isinstance(value, bool | numbers.Integral):
+            keep &= np.isclose(column.to_numpy(dtype=float), float(value))
+        else:
+            keep &= (column == value).to_numpy()
+    if not keep.any():
+        wanted = ", ".join(f"{k}={v!r}" for k, v in columns.items())
+        raise KeyError(f"no rows with {wanted}")
+    return frame[keep]
+
+
+def final_summary(over_trials: pd.DataFrame, per_trial: pd.DataFrame, **columns) -> dict:
+    """One setting's final errors over its trials, in centimetres and degrees.
+
+    Parameters
+    ----------
+    over_trials, per_trial : pandas.DataFrame
+        The two frames of :func:`final_errors` (``per_trial`` first there).
+    **columns
+        The setting, as for :func:`select_rows`; none when the frames hold one setting.
+
+    Returns
+    -------
+    dict of str to float
+        ``trials``, ``minutes`` and ``duration_s`` (mean run length); the signed means and σ of
+        the final errors ``x_mean_cm, x_std_cm, y_mean_cm, y_std_cm, heading_mean_deg,
+        heading_std_deg``; the mean absolute final errors ``x_abs_mean_cm, y_abs_mean_cm,
+        heading_abs_mean_deg``; ``position_mean_cm, position_median_cm, position_std_cm,
+        position_worst_cm`` of the final position error; ``position_of_means_cm`` and
+        ``position_of_abs_means_cm`` (the length of the mean x, y error vector, signed and
+        absolute); the growth per minute as the mean of each trial's final error over its
+        minutes, ``growth_cm_per_min`` (position), ``x_cm_per_min``, ``y_cm_per_min``,
+        ``heading_deg_per_min`` (= ``heading_growth_deg_per_min``); the spread's growth
+        ``x_std_cm_per_min, y_std_cm_per_min, heading_std_deg_per_min`` (σ over minutes, the
+        thesis's "±15 cm per minute"); and ``unusable_per_trial`` (mean count of unusable
+        matches).
+
+    Raises
+    ------
+    KeyError
+        When the setting has no rows, or ``columns`` is empty and there are several settings.
+    """
+    over = select_rows(over_trials, **columns) if columns else over_trials
+    trials = select_rows(per_trial, **columns) if columns else per_trial
+    if len(over) != 1:
+        raise KeyError(f"{len(over)} settings match {columns or 'no selection'}; select one")
+    row = over.iloc[0]
+    epos = trials["epos"].astype(float)
+    return {
+        "trials": int(row["trials"]),
+        "minutes": float(row["duration_min"]),
+        "duration_s": 60 * float(row["duration_min"]),
+        "x_mean_cm": 100 * float(row["ex_mean"]),
+        "x_std_cm": 100 * float(row["ex_std"]),
+        "y_mean_cm": 100 * float(row["ey_mean"]),
+        "y_std_cm": 100 * float(row["ey_std"]),
+        "x_abs_mean_cm": 100 * float(row["ex_abs_mean"]),
+        "y_abs_mean_cm": 100 * float(row["ey_abs_mean"]),
+        "position_mean_cm": 100 * float(row["epos_mean"]),
+        "position_median_cm": 100 * float(epos.median()),
+        "position_std_cm": 100 * float(row["epos_std"]),
+        "position_worst_cm": 100 * float(epos.max()),
+        "position_of_means_cm": 100 * math.hypot(row["ex_mean"], row["ey_mean"]),
+        "position_of_abs_means_cm": 100 * math.hypot(row["ex_abs_mean"], row["ey_abs_mean"]),
+        "heading_mean_deg": math.degrees(row["eheading_mean"]),
+        "heading_std_deg": math.degrees(row["eheading_std"]),
+        "heading_abs_mean_deg": math.degrees(row["eheading_abs_mean"]),
+        "growth_cm_per_min": 100 * float(row["epos_per_min_mean"]),
+        "x_cm_per_min": 100 * float(row["ex_per_min_mean"]),
+        "y_cm_per_min": 100 * float(row["ey_per_min_mean"]),
+        "heading_deg_per_min": math.degrees(row["eheading_per_min_mean"]),
+        "heading_growth_deg_per_min": math.degrees(row["eheading_per_min_mean"]),
+        "x_std_cm_per_min": 100 * float(row["ex_std_per_min"]),
+        "y_std_cm_per_min": 100 * float(row["ey_std_per_min"]),
+        "heading_std_deg_per_min": math.degrees(row["eheading_std_per_min"]),
+        "unusable_per_trial": float(trials["unusable"].mean()),
+    }
+
+
+SUMMARY_LABELS = {
+    "trials": "trials",
+    "minutes": "run (min)",
+    "duration_s": "run (s)",
+    "x_mean_cm": "x mean (cm)",
+    "x_std_cm": "x σ (cm)",
+    "y_mean_cm": "y mean (cm)",
+    "y_std_cm": "y σ (cm)",
+    "x_abs_mean_cm": "|x| mean (cm)",
+    "y_abs_mean_cm": "|y| mean (cm)",
+    "position_mean_cm": "position mean (cm)",
+    "position_median_cm": "position median (cm)",
+    "position_std_cm": "position σ (cm)",
+    "position_worst_cm": "position worst (cm)",
+    "position_of_means_cm": "|mean x, y| (cm)",
+    "position_of_abs_means_cm": "|mean |x|, |y|| (cm)",
+    "heading_mean_deg": "heading mean (°)",
+    "heading_std_deg": "heading σ (°)",
+    "heading_abs_mean_deg": "|heading| mean (°)",
+    "growth_cm_per_min": "growth (cm/min)",
+    "x_cm_per_min": "x growth (cm/min)",
+    "y_cm_per_min": "y growth (cm/min)",
+    "heading_deg_per_min": "heading growth (°/min)",
+    "heading_growth_deg_per_min": "heading growth (°/min)",
+    "x_std_cm_per_min": "x σ growth (cm/min)",
+    "y_std_cm_per_min": "y σ growth (cm/min)",
+    "heading_std_deg_per_min": "heading σ growth (°/min)",
+    "unusable_per_trial": "unusable matches per trial",
+}
+"""Column labels, with units, of :func:`summary_table` for the keys of :func:`final_summary`."""
+
+
+def summary_table(
+    summaries: Mapping[str, Mapping],
+    keys=None,
+    caption: str | None = None,
+    *,
+    digits: int = 1,
+    labels: Mapping[str, str] | None = None,
+):
+    """A display table of summaries, one row per entry.
+
+    Parameters
+    ----------
+    summaries : mapping of str to mapping
+        Row name to a :func:`final_summary` dict (or any dict of numbers).
+    keys : sequence of str, optional
+        The columns, in order; default every key of the first summary.
+    caption : str, optional
+        The table's caption.
+    digits : int
+        Decimals shown; columns whose values are all whole numbers (counts) are shown without.
+    labels : mapping of str to str, optional
+        Column labels beyond :data:`SUMMARY_LABELS` (the chapter's own keys); a key without a
+        label is shown as it is.
+
+    Returns
+    -------
+    pandas.io.formats.style.Styler
+    """
+    if not summaries:
+        raise ValueError("no summaries to tabulate")
+    keys = list(keys) if keys is not None else list(next(iter(summaries.values())))
+    names = {**SUMMARY_LABELS, **(labels or {})}
+    frame = pd.DataFrame({row: {k: values[k] for k in keys} for row, values in summaries.items()}).T
+    frame = frame[keys].astype(float)
+    counts = [names.get(k, k) for k in keys if np.all(np.mod(frame[k].dropna(), 1) == 0)]
+    frame = frame.rename(columns=lambda k: names.get(k, k))
+    styler = frame.style.format(f"{{:.{digits}f}}").format("{:.0f}", subset=counts)
+    return styler.set_caption(caption) if caption else styler

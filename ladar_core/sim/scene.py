@@ -85,13 +85,18 @@ class Scene2D:
         One line on what the scene is.
     segment_names : tuple of str, optional
         One label per segment (for figures); empty strings when not given.
+    floor : sequence of array_like, each shape (K, 2), K >= 3, optional
+        The walkable floor as polygons in metres (vertices in order, closed implicitly): where
+        :func:`ladar_core.sim.free_space.free_poses` draws poses. A point is on the floor when it
+        is inside an odd number of them (so a polygon inside another is a hole). Empty (the
+        default): the bounding box of the walls.
 
     Raises
     ------
     ValueError
         On wrong shapes, non-finite numbers, coordinates or radii larger than
-        :data:`MAX_COORDINATE` (1e6 m) in magnitude, zero-length segments, non-positive radii
-        or a scene with nothing in it.
+        :data:`MAX_COORDINATE` (1e6 m) in magnitude, zero-length segments, non-positive radii,
+        a floor polygon of fewer than three vertices or a scene with nothing in it.
     """
 
     segments: np.ndarray
@@ -99,6 +104,7 @@ class Scene2D:
     name: str = "scene"
     description: str = ""
     segment_names: tuple[str, ...] = ()
+    floor: tuple[np.ndarray, ...] = ()
 
     def __post_init__(self):
         segments = np.array(self.segments, dtype=float).reshape(-1, 2, 2)
@@ -123,11 +129,66 @@ class Scene2D:
             raise ValueError(
                 f"scene {self.name!r}: {len(names)} segment names for {segments.shape[0]} segments"
             )
-        for arr in (segments, circles):
+        floor = tuple(self._checked_polygon(i, polygon) for i, polygon in enumerate(self.floor))
+        for arr in (segments, circles, *floor):
             arr.setflags(write=False)
+        object.__setattr__(self, "floor", floor)
         object.__setattr__(self, "segments", segments)
         object.__setattr__(self, "circles", circles)
         object.__setattr__(self, "segment_names", tuple(str(n) for n in names))
+
+    def _checked_polygon(self, index: int, polygon) -> np.ndarray:
+        try:
+            vertices = np.array(polygon, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(f"scene {self.name!r}: floor polygon {index} is not numbers") from None
+        if vertices.ndim != 2 or vertices.shape[1] != 2 or vertices.shape[0] < 3:
+            raise ValueError(
+                f"scene {self.name!r}: floor polygon {index} must be K >= 3 (x, y) vertices, "
+                f"got shape {vertices.shape}"
+            )
+        if not np.all(np.isfinite(vertices)):
+            raise ValueError(f"scene {self.name!r}: floor polygon {index}: expected finite numbers")
+        _check_magnitude(self.name, f"floor polygon {index} vertex", np.abs(vertices).max(axis=1))
+        return vertices
+
+    def floor_bounds(self) -> tuple[float, float, float, float]:
+        """Bounding box ``(xmin, ymin, xmax, ymax)`` of the floor in metres (of the walls when the
+        scene has no floor polygons)."""
+        if not self.floor:
+            return self.bounds()
+        vertices = np.concatenate(self.floor)
+        (xmin, ymin), (xmax, ymax) = vertices.min(axis=0), vertices.max(axis=0)
+        return float(xmin), float(ymin), float(xmax), float(ymax)
+
+    def on_floor(self, points) -> np.ndarray:
+        """Whether each point is on the floor (inside an odd number of floor polygons; inside the
+        walls' bounding box when there are none).
+
+        Parameters
+        ----------
+        points : array_like, shape (n, 2)
+            Positions in metres.
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (n,)
+        """
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        if not self.floor:
+            xmin, ymin, xmax, ymax = self.bounds()
+            return (p[:, 0] >= xmin) & (p[:, 0] <= xmax) & (p[:, 1] >= ymin) & (p[:, 1] <= ymax)
+        inside = np.zeros(p.shape[0], dtype=bool)
+        for polygon in self.floor:
+            a, b = polygon, np.roll(polygon, -1, axis=0)
+            x, y = p[:, None, 0], p[:, None, 1]
+            straddles = (a[None, :, 1] > y) != (b[None, :, 1] > y)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = (y - a[None, :, 1]) / (b[None, :, 1] - a[None, :, 1])
+            crossing_x = a[None, :, 0] + t * (b[None, :, 0] - a[None, :, 0])
+            crossings = np.count_nonzero(straddles & (x < crossing_x), axis=1)
+            inside ^= crossings % 2 == 1
+        return inside
 
     def bounds(self) -> tuple[float, float, float, float]:
         """Axis-aligned bounding box ``(xmin, ymin, xmax, ymax)`` in metres."""
@@ -180,6 +241,7 @@ class Scene2D:
                 for seg, name in zip(self.segments, self.segment_names, strict=True)
             ],
             "circles": [{"center": c[:2].tolist(), "radius": float(c[2])} for c in self.circles],
+            **({"floor": [polygon.tolist() for polygon in self.floor]} if self.floor else {}),
         }
 
     @classmethod
@@ -207,6 +269,9 @@ class Scene2D:
             circ = [[*c["center"], c["radius"]] for c in circles]
             seg_arr = np.array(segments, dtype=float).reshape(-1, 2, 2)
             circ_arr = np.array(circ, dtype=float).reshape(-1, 3)
+            floor = doc.get("floor", [])
+            if not isinstance(floor, list):
+                raise TypeError(f"'floor' must be a list of polygons, got {type(floor).__name__}")
         except (KeyError, TypeError, ValueError) as exc:
             raise ValueError(f"malformed scene primitive: {exc}") from None
         return cls(
@@ -215,6 +280,7 @@ class Scene2D:
             name=str(doc.get("name", "scene")),
             description=str(doc.get("description", "")),
             segment_names=names,
+            floor=tuple(floor),
         )
 
 
@@ -269,6 +335,18 @@ def _ant() -> Scene2D:
             "with a 2 m door to a 3 m hallway running 100 m both ways"
         ),
         segment_names=tuple(walls),
+        floor=(
+            [
+                [0, 0],
+                [office_x0, 0],
+                [office_x0, office_y],
+                [office_x1, office_y],
+                [office_x1, 0],
+                [room_x, 0],
+                [room_x, room_y],
+                [0, room_y],
+            ],
+        ),
     )
 
 
@@ -285,6 +363,7 @@ def _hallway() -> Scene2D:
         name="hallway",
         description="a plain hallway, 100 m long and 2.5 m wide",
         segment_names=tuple(walls),
+        floor=([[0, 0], [length, 0], [length, width], [0, width]],),
     )
 
 
