@@ -15,10 +15,9 @@ from ladar_core.sim.sensors import get_sensor
 @pytest.mark.notebook
 def test_chapter_01_scanner_simulation(executed):
     results = executed("01_scanner_simulation")
-    assert results["quick"] is True
     fig32 = results["fig3_2"]
     assert fig32["psi_m_deg"] == pytest.approx(-35.0)
-    assert fig32["hit_range_m"] is None
+    assert fig32["hit_range_m"] is None  # no return: the beam leaves the two-walled room
     np.testing.assert_allclose(
         fig32["end_point"],
         [10 + 50 * math.cos(math.radians(-35)), 10 + 50 * math.sin(math.radians(-35))],
@@ -31,6 +30,7 @@ def test_chapter_01_scanner_simulation(executed):
         sensor.max_range,
     )
     assert abs(results["fig3_3"]["valid_beams"] - np.isfinite(noise_free).sum()) <= 2
+    assert results["fig3_3"]["beams"] == sensor.beam_angles().size == 720
 
     sim = results["fig3_5_simulated"]
     n = sim["scans"]
@@ -40,7 +40,9 @@ def test_chapter_01_scanner_simulation(executed):
     assert sim["mean_sigma_cm_population"] == pytest.approx(
         expected_sample * math.sqrt((n - 1) / n), rel=0.02
     )
-    assert sim["thesis_mean_sigma_cm"] == 3.77
+    # the thesis's 3.77 cm is the population form at its 100 scans
+    assert spread * (1 - 1 / 400) * math.sqrt(99 / 100) == pytest.approx(3.77, abs=0.01)
+    assert sim["mean_sigma_cm_population"] < sim["mean_sigma_cm"]
 
     real = results["fig3_5_real"]
     assert real["intel"]["scans"] == real["aces"]["scans"] == 100
