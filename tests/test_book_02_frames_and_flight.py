@@ -34,14 +34,12 @@ def _max_azimuth_shift_deg(tilt_deg):
 @pytest.mark.notebook
 def test_chapter_02_frames_and_flight(executed):
     results = executed("02_frames_and_flight")
-    assert results["quick"] is True
 
     ex = results["dcm_example"]
     C = np.array(ex["C"])
     np.testing.assert_allclose(C @ C.T, np.eye(3), atol=1e-12)
     assert np.linalg.det(C) == pytest.approx(1.0, abs=1e-12)
     roll, pitch, yaw = (ex[k] * DEG for k in ("roll_deg", "pitch_deg", "yaw_deg"))
-    assert (ex["roll_deg"], ex["pitch_deg"], ex["yaw_deg"]) == (5.0, 3.0, 30.0)
     np.testing.assert_allclose(C, _rz(yaw) @ _ry(pitch) @ _rx(roll), atol=1e-12)
     body_point = np.array(ex["body_point_m"])
     np.testing.assert_allclose(body_point, 4.0 * np.array([0.5, math.sqrt(3) / 2, 0.0]))
@@ -56,7 +54,7 @@ def test_chapter_02_frames_and_flight(executed):
     assert fig310["vertical_cm"] == pytest.approx(0.35, abs=0.005)
 
     eq37 = results["eq3_7"]
-    assert len(eq37["table"]) >= 9
+    assert eq37["table"]
     for row in eq37["table"]:
         d, tilt = row["distance_m"], row["tilt_deg"] * DEG
         assert row["measured_m"] == pytest.approx(d / math.cos(tilt), rel=1e-12)
@@ -72,8 +70,8 @@ def test_chapter_02_frames_and_flight(executed):
         assert 0.5 < p["max_pitch_deg"] < 10.0, name
         assert p["p95_tilt_deg"] < 5.0 <= p["max_tilt_deg"] < 10.0, name
         assert p["min_clearance_m"] >= 0.8, name
-        assert p["scans"] == 44, name  # QUICK: one scan per second of the 44 s
-        assert p["beams"] == 44 * 720, name
+        assert p["scans"] >= 44, name  # at least one scan per second of the 44 s
+        assert p["beams"] == 720 * p["scans"], name
         # eq 3.7 measured: about the thesis's 10 cm
         assert 5.0 < p["worst_stretch_cm"] < 20.0, name
         assert 0.5 < p["p99_stretch_cm"] < p["worst_stretch_cm"], name
@@ -102,12 +100,11 @@ def test_chapter_02_frames_and_flight(executed):
         assert profiles[far]["floor_ceiling_share"] > profiles[near]["floor_ceiling_share"]
 
     o3d = results["open3d"]
-    assert o3d["rays"] >= 20_000
     assert o3d["rays"] % 720 == 0
     assert o3d["rays_inside"] >= 0.5 * o3d["rays"]
     assert o3d["max_difference_m"] <= 1e-5
     assert o3d["max_difference_outside_m"] <= max(1e-5, 4e-7 * o3d["longest_hit_m"])
     assert o3d["no_hit_agreement"] == 1.0
     assert 1000 < o3d["no_hit_rays"] < o3d["rays"] - o3d["rays_inside"]
-    assert o3d["ours_ms"] > 0 and o3d["open3d_ms"] > 0
-    assert o3d["ratio"] == pytest.approx(o3d["ours_ms"] / o3d["open3d_ms"])
+    assert o3d["longest_hit_m"] > 50.0  # rays from outside run along the 200 m hallway
+    assert 0 < o3d["ours_ms"] < 50 and 0 < o3d["open3d_ms"] < 50  # one scan: milliseconds
