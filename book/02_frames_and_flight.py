@@ -422,6 +422,7 @@ glue("ch02_o3d_outside_m", o3["max_difference_outside_m"], display=False)
 glue("ch02_o3d_longest_m", o3["longest_hit_m"], display=False)
 glue("ch02_ours_ms", o3["ours_ms"], display=False)
 glue("ch02_open3d_ms", o3["open3d_ms"], display=False)
+glue("ch02_ratio", o3["ratio"], display=False)
 
 # %% [markdown]
 # The two casters agree to {glue:text}`ch02_o3d_inside_um:.1f` µm at most on every ray from
@@ -462,5 +463,6 @@ _ = write_results(RESULTS_DIR, "02_frames_and_flight", results)
 #   which moves glancing beams by far more, and a few beams end on the floor or ceiling.
 # * Levelling each beam with the true roll and pitch removes both effects exactly against
 #   vertical walls.
-# * Our 3D caster agrees with Open3D within micrometres, on the same rays, and is about as fast
-#   for a single scan.
+# * Our 3D caster agrees with Open3D within micrometres, on the same rays, and casts a single
+#   scan in a fraction of a millisecond as Open3D does ({glue:text}`ch02_ratio:.1f` times
+#   Open3D's time in this run).
