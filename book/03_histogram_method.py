@@ -50,7 +50,6 @@ import math
 
 import numpy as np
 from myst_nb import glue
-from support import histogram_method as ch
 
 from ladar_core.evaluation.results import write_results
 from ladar_core.matchers import HistogramMatcher, ThesisHistogramMatcher, make_matcher
@@ -59,6 +58,7 @@ from ladar_core.sim.free_space import free_poses
 from ladar_core.sim.scene import builtin_scene
 from ladar_core.sim.sensors import get_sensor
 from ladar_core.sim.simulate import simulate_scan
+from support import histogram_method as ch
 
 use_book_style()
 results = {"seed": SEED, "quick": QUICK}
@@ -83,7 +83,7 @@ results["fig3_8"] = {"segment_angle_sigma_deg": spread["noisy_sigma_deg"], "wall
 glue("ch03_fig38_noise_free_max_deg", spread["noise_free_max_deg"], display=False)
 
 # %% tags=["hide-input"] mystnb={"figure": {"caption": "Thesis Fig 3.8: the angle of the segment between consecutive points, seven beams on the wall 2 m behind the scanner, without noise (grey) and with 2 cm noise (blue).", "name": "fig-03-segment-angles"}}
-ch.plot_segment_angles(clean, noisy);
+fig = ch.plot_segment_angles(clean, noisy)
 
 # %% [markdown]
 # Look at the annotations of {numref}`fig-03-segment-angles`: without noise every segment points
@@ -105,7 +105,7 @@ ch.plot_segment_angles(clean, noisy);
 pair = ch.the_pair(ant, ld_oem, np.random.default_rng([SEED, 2]))
 
 # %% tags=["hide-input"] mystnb={"figure": {"caption": "Thesis Fig 3.9 (top left): the pair in the ant room, the current scan after a turn of −4.1° and a move of (10, 56) cm, 2 cm noise.", "name": "fig-03-pair"}}
-ch.plot_pair(pair);
+fig = ch.plot_pair(pair)
 
 # %% [markdown]
 # The two scans overlap almost everywhere: the vehicle moved 57 cm in a room of 21 m × 15 m.
@@ -120,7 +120,7 @@ thesis15 = ThesisHistogramMatcher(filter_setting=15)
 r15 = thesis15.match(pair.scan_ref, pair.scan_cur)
 
 # %% tags=["hide-input"] mystnb={"figure": {"caption": "Thesis Fig 3.9 (steps 1–3): the angle histograms of the pair (filter 15), their circular correlation and the histogram folded into 90°, whose peak is the main direction α.", "name": "fig-03-steps-1-3"}}
-ch.plot_steps_1_3(r15);
+fig = ch.plot_steps_1_3(r15)
 
 # %% [markdown]
 # The four walls of the room appear as four clusters of bins 90° apart, at 20° less than the
@@ -133,7 +133,7 @@ ch.plot_steps_1_3(r15);
 # ### Steps 4–5 and 10: the scans rotated and matched (Fig 3.9)
 
 # %% tags=["hide-input"] mystnb={"figure": {"caption": "Thesis Fig 3.9: matching the pair thesis-exact with filter 15; the scans in their body frames, scan 2 rotated by θ, both rotated by −α onto the axes, scan 2 shifted by the correlated translation.", "name": "fig-03-fig-3-9"}}
-ch.plot_fig_3_9(pair, r15);
+fig = ch.plot_fig_3_9(pair, r15)
 
 # %% [markdown]
 # Follow scan 2 (orange) from panel to panel of {numref}`fig-03-fig-3-9`: in the first it is
@@ -147,7 +147,7 @@ ch.plot_fig_3_9(pair, r15);
 # ### Steps 6–9: the translation, one axis at a time
 
 # %% tags=["hide-input"] mystnb={"figure": {"caption": "Thesis Fig 3.9 (steps 6–9): the x and y histograms of the aligned scans modulo the 4 m window and their correlations, the shift found (red) and the truth (green).", "name": "fig-03-steps-6-9"}}
-ch.plot_steps_6_9(pair, r15);
+fig = ch.plot_steps_6_9(pair, r15)
 
 # %% [markdown]
 # Each wall across an axis is a spike in that axis's histogram; the whole room folds into the 4 m
@@ -189,7 +189,7 @@ pair_table.round(2)
 # {glue:text}`ch03_f0_error_deg:.1f`°. {numref}`fig-03-rotation-peaks` shows why.
 
 # %% tags=["hide-input"] mystnb={"figure": {"caption": "No thesis counterpart: the rotation correlation of the pair near its peak, thesis-exact without the filter and with filter 15, and the improved matcher's smoothed one.", "name": "fig-03-rotation-peaks"}}
-ch.plot_rotation_peaks(pair_matches, pair.truth);
+fig = ch.plot_rotation_peaks(pair_matches, pair.truth)
 
 # %% [markdown]
 # The grey curve (no filter) is a jagged plateau several degrees wide: its highest 0.1° sample is
@@ -227,7 +227,7 @@ effect = ch.filter_effect(ant, ld_oem, np.random.default_rng([SEED, 4]))
 results["filter_effect"] = effect.record
 
 # %% tags=["hide-input"] mystnb={"figure": {"caption": "Thesis Fig 3.12–3.13: points 0.6 m from a wall measured (3.12) and filtered over 15 points (3.13a), and a pole near a corner, measured (grey) and filtered (red) (3.13b).", "name": "fig-03-filter"}}
-ch.plot_filter_effect(effect);
+fig = ch.plot_filter_effect(effect)
 
 # %% [markdown]
 # Left: the measured points zig-zag across the wall by the range noise (RMS
@@ -257,17 +257,20 @@ example = simulate_scan(ant, ld_oem, peak_poses[0], noise_sigma=ch.NOISE, rng=rn
 peak_table.round(1)
 
 # %% [markdown]
-# Without the filter our maximum bin holds {glue:text}`ch03_peak_f0_min:.0f`–{glue:text}`ch03_peak_f0_max:.0f`
-# of 720 points, as the thesis's did. Filter 15 raises it
-# {glue:text}`ch03_peak_gain_2cm:.1f`-fold at 2 cm noise, to {glue:text}`ch03_peak_f15_2cm:.1f`
-# on average, a little under the thesis's 15–20, and {glue:text}`ch03_peak_gain_091cm:.1f`-fold
-# at the real scanner's 0.91 cm, to {glue:text}`ch03_peak_f15_091cm:.1f`, past it; the thesis's
-# real scans, whose noise lies between the two, fall between our two columns. The peaks keep
-# growing up to 20 points; the price is paid elsewhere, in the rounded corners and skewed
+# Without the filter the typical scan's highest bin holds {glue:text}`ch03_peak_f0_mean:.1f`
+# of 720 points, near the thesis's 3 ("3 or 4"); over our {glue:text}`ch03_peak_positions`
+# poses it ranges from {glue:text}`ch03_peak_f0_min:.0f` to {glue:text}`ch03_peak_f0_max:.0f`,
+# and where that top exceeds 5 the reproduction table marks the row as differing. Filter 15
+# raises the peak {glue:text}`ch03_peak_gain_2cm:.1f`-fold at 2 cm noise, to
+# {glue:text}`ch03_peak_f15_2cm:.1f` on average, under the thesis's 15–20, and
+# {glue:text}`ch03_peak_gain_091cm:.1f`-fold at the real scanner's 0.91 cm, to
+# {glue:text}`ch03_peak_f15_091cm:.1f`, past it; the thesis's real scans, whose noise lies
+# between the two, fall between our two columns. The peaks keep growing up to 20 points; the
+# price is paid elsewhere, in the rounded corners and skewed
 # objects above. {numref}`fig-03-peak-example` is one of these scans at the two settings.
 
 # %% tags=["hide-input"] mystnb={"figure": {"caption": "Thesis Fig 3.12–3.13 (the peak counts): the 0.1° angle histogram of one scan at a random pose, without the filter (grey) and with filter 15 (blue), 2 cm noise.", "name": "fig-03-peak-example"}}
-ch.plot_peak_example(example);
+fig = ch.plot_peak_example(example)
 
 # %% [markdown]
 # Without the filter (grey) the histogram is a low carpet over all angles; with it (blue) the
@@ -303,7 +306,7 @@ pitfall_table
 # {numref}`fig-03-pitfalls` shows where the rival peaks are.
 
 # %% tags=["hide-input"] mystnb={"figure": {"caption": "No thesis counterpart: the thesis-exact correlations of a square room (four near-equal rotation peaks) and of a 2 m wide room (two translation peaks 2 m apart), with the improved matcher's search windows.", "name": "fig-03-pitfalls"}}
-ch.plot_pitfalls(pitfall_examples);
+fig = ch.plot_pitfalls(pitfall_examples)
 
 # %% [markdown]
 # Left: the four peaks of the square room are as tall as each other, and which one wins depends on
@@ -332,9 +335,10 @@ ch.accuracy_table(results["accuracy"]).round(3)
 # %% [markdown]
 # Over {glue:text}`ch03_pairs` pairs the thesis-exact matcher without the filter is unusable as
 # an odometer: its median rotation error is {glue:text}`ch03_f0_rotation_median_deg:.1f`°, and
-# its tail holds translations off by metres (up to {glue:text}`ch03_f0_translation_max_cm:.0f`
-# cm). With filter 15 it is good to about a bin ({glue:text}`ch03_f15_translation_median_cm:.1f`
-# cm and {glue:text}`ch03_f15_rotation_median_deg:.2f`° in the median), and now and then declines
+# its translation errors have a long tail (95th percentile
+# {glue:text}`ch03_f0_translation_p95_cm:.0f` cm, largest
+# {glue:text}`ch03_f0_translation_max_cm:.0f` cm). With filter 15 it is good to about a bin
+# ({glue:text}`ch03_f15_translation_median_cm:.1f` cm and {glue:text}`ch03_f15_rotation_median_deg:.2f`° in the median), and now and then declines
 # a match whose correlation has tied maxima ({glue:text}`ch03_f15_unusable` here). The improved
 # matcher's refinement brings it to {glue:text}`ch03_improved_translation_median_mm:.1f` mm and
 # {glue:text}`ch03_improved_rotation_median_deg:.3f`°, level with Open3D's point-to-plane ICP
@@ -363,10 +367,10 @@ ch.timing_table(timing_ms, ratio).round(3)
 
 # %% [markdown]
 # The thesis's own algorithm, with its 3600 angle bins and 400 distance bins, takes
-# {glue:text}`ch03_thesis_f15_ms:.2f` ms per pair in NumPy — {glue:text}`ch03_thesis_share_of_update:.1%`
-# of the 10 Hz budget the MATLAB version missed. Its cost is a handful of FFTs of a few thousand
-# samples. The improved matcher adds line fits through every point's neighbours and a
-# Gauss–Newton refinement over the points. Each of its steps is compiled with numba
+# {glue:text}`ch03_thesis_f15_ms:.2f` ms per pair in NumPy —
+# {glue:text}`ch03_thesis_share_of_update:.1%` of the 10 Hz budget the MATLAB version missed.
+# Its cost is a handful of FFTs of a few thousand samples. The improved matcher adds line fits
+# through every point's neighbours and a Gauss–Newton refinement over the points. Each of its steps is compiled with numba
 # (`ladar_core.kernels`): one pass over the points where NumPy needed tens of whole-array calls,
 # with the step's FFTs inside it (numpy.fft in compiled code, through rocket-fft), and the
 # refinement finds each point's correspondence by walking a beam or two from its neighbour's
@@ -405,7 +409,7 @@ explorer_default = explore(**ch.EXPLORER_DEFAULTS)
 # a headless run creates the sliders and draws nothing there, since no slider moves.
 
 # %% tags=["remove-output"]
-explore.widget(ch.EXPLORER_DEFAULTS);
+explore.widget(ch.EXPLORER_DEFAULTS)
 
 # %% [markdown]
 # The explorer calls the matchers as any other code does; to check its wiring (slider units,

@@ -17,7 +17,7 @@ import pandas as pd
 
 from ladar_core.evaluation.results import reproduction_row
 from ladar_core.frames import compose, relative, rotation_2d, wrap_angle
-from ladar_core.matchers import HistogramMatcher, ThesisHistogramMatcher, make_matcher
+from ladar_core.matchers import HistogramMatcher, ThesisHistogramMatcher
 from ladar_core.matchers.correlation import circular_histogram
 from ladar_core.matchers.thesis import segment_angles
 from ladar_core.plotting import centred_correlation, plot_scan, plot_scene, plot_thesis_match
@@ -340,10 +340,15 @@ def pair_methods(pair: Pair, matchers: dict) -> tuple[dict, dict, pd.DataFrame]:
 
 
 def plot_rotation_peaks(matches: dict, truth):
-    """The rotation correlation near its peak: thesis-exact without and with the filter, improved."""
+    """The rotation correlation near its peak: thesis-exact without and with the filter, and the
+    improved matcher's."""
     fig, ax = plt.subplots(figsize=(8, 4))
     angle_bin = math.degrees(matches["thesis_f15"].diagnostics.angle_bin)
-    for key, colour in {"thesis_f0": "0.5", "thesis_f15": "tab:blue", "improved": "tab:green"}.items():
+    for key, colour in {
+        "thesis_f0": "0.5",
+        "thesis_f15": "tab:blue",
+        "improved": "tab:green",
+    }.items():
         shift, curve = centred_correlation(matches[key].diagnostics.rotation_correlation, angle_bin)
         ax.plot(shift, curve / curve.max(), color=colour, linewidth=0.9, label=LABELS[key])
     ax.axvline(math.degrees(truth[2]), color="tab:red", linestyle=":", label="truth −4.1°")
@@ -387,7 +392,9 @@ def noise_draws(pair: Pair, sensor, improved, count: int, rng) -> tuple[dict, pd
             "translation_p95_cm": np.percentile(trans, 95),
         }
     table = pd.DataFrame({k: v for k, v in record.items() if k != "draws"}).T
-    table.index = [LABELS.get(k, k.replace("thesis_f", "thesis-exact, filter ")) for k in table.index]
+    table.index = [
+        LABELS.get(k, k.replace("thesis_f", "thesis-exact, filter ")) for k in table.index
+    ]
     table.columns = [
         "unusable",
         "rotation off by > 1 bin",
@@ -427,7 +434,9 @@ def filter_effect(scene, sensor, rng) -> FilterEffect:
     wall_raw = simulate_scan(scene, sensor, pose_wall, noise_sigma=NOISE, rng=rng).points()
     wall_filtered = moving_average(wall_raw, 15, closed=True)
     near = (np.abs(wall_raw[:, 0]) < 0.4) & (wall_raw[:, 1] > 0)
-    scene_pole = Scene2D(segments=scene.segments, circles=[[1.0, 0.8, 0.08]], name="ant with a pole")
+    scene_pole = Scene2D(
+        segments=scene.segments, circles=[[1.0, 0.8, 0.08]], name="ant with a pole"
+    )
     pose_corner = np.array([3.0, 3.0, 0.0])
     corner_scan = simulate_scan(scene_pole, sensor, pose_corner, noise_sigma=NOISE, rng=rng)
     corner_raw = corner_scan.points() + pose_corner[:2]  # heading 0: body axes are the map's
@@ -535,7 +544,12 @@ def pitfall_cases() -> dict:
     """The two rooms where the method fails by construction: key to (label, room, start pose,
     motion as (m, m, rad))."""
     return {
-        "square": ("square room 6 m × 6 m", box_room(6, 6, "square"), [2.8, 3.1, 0.3], [0.1, 0.05, 2]),
+        "square": (
+            "square room 6 m × 6 m",
+            box_room(6, 6, "square"),
+            [2.8, 3.1, 0.3],
+            [0.1, 0.05, 2],
+        ),
         "narrow": ("room 9 m × 2 m", box_room(9, 2, "narrow"), [3.0, 1.0, 0.0], [0.1, 0.05, 1]),
     }
 
@@ -614,7 +628,9 @@ def plot_pitfalls(examples: dict):
         t = example.diagnostics.aligned_translation
         axis = int(np.argmax(np.abs(t)))
         label = "xy"[axis]
-        shift, curve = centred_correlation(getattr(example.diagnostics, f"{label}_correlation"), 1.0)
+        shift, curve = centred_correlation(
+            getattr(example.diagnostics, f"{label}_correlation"), 1.0
+        )
         periodic = np.concatenate([shift - 400, shift, shift + 400])  # repeats every 4 m
         ax.plot(periodic, np.tile(curve, 3), color="k", lw=0.8, label=f"thesis-exact {label} corr.")
         ax.axvline(100 * t[axis], color="tab:red", linestyle="--", label="its pick", zorder=0)
@@ -790,7 +806,9 @@ class Explorer:
         for name, r in ((f"thesis f{setting}", thesis), ("improved", improved)):
             if r.usable:
                 x, y, psi = r.pose
-                lines.append(f"{name:<14} {100 * x:6.1f} {100 * y:6.1f} cm {math.degrees(psi):7.2f}°")
+                lines.append(
+                    f"{name:<14} {100 * x:6.1f} {100 * y:6.1f} cm {math.degrees(psi):7.2f}°"
+                )
             else:
                 lines.append(f"{name:<14} unusable: {r.reason}")
         ax.set_title("\n".join(lines), family="monospace", fontsize=9, loc="left")
@@ -801,9 +819,14 @@ class Explorer:
 
     def widget(self, defaults: dict = EXPLORER_DEFAULTS):
         """Sliders for Δx, Δy, Δψ and the filter setting above an output area that the display is
-        redrawn into whenever a slider moves (nothing is drawn until then)."""
+        redrawn into whenever a slider moves (nothing is drawn until then).
+
+        Returns
+        -------
+        ipywidgets.VBox
+            The sliders and the output area, for the notebook to display.
+        """
         import ipywidgets as widgets
-        from IPython.display import display
 
         controls = {
             "dx_cm": widgets.FloatSlider(min=-100.0, max=100.0, step=1.0, description="Δx (cm)"),
@@ -824,9 +847,7 @@ class Explorer:
 
         for control in controls.values():
             control.observe(redraw, names="value")
-        box = widgets.VBox([widgets.HBox(list(controls.values())), area])
-        display(box)
-        return box
+        return widgets.VBox([widgets.HBox(list(controls.values())), area])
 
 
 def match_directly(pair: Pair, sensor, motion, noise) -> dict:
@@ -953,7 +974,9 @@ def reproduction(results: dict) -> list:
             f"{p2['0']['mean']:.1f} / {p2['15']['mean']:.1f} at 2 cm noise, "
             f"{p09['15']['mean']:.1f} at 0.91 cm",
             "reproduced" if p2["0"]["max"] <= 5 and p09["15"]["mean"] >= 12 else "differs",
-            "the thesis's real scans lie between our two simulated noise levels",
+            f"without the filter our top bin ranges {p2['0']['min']:.0f}–{p2['0']['max']:.0f} "
+            f"over {results['peak_counts']['positions']} poses at 2 cm noise; the thesis's real "
+            "scans lie between our two simulated noise levels",
         ),
         reproduction_row(
             "Fig 3.12–3.13",
@@ -977,8 +1000,7 @@ def reproduction(results: dict) -> list:
             f"{timing['thesis_f15']:.2f} ms per pair thesis-exact, "
             f"{timing['improved']:.2f} ms improved",
             "differs",
-            "NumPy and numba on one core against MATLAB with a live display: over 100 times "
-            "faster",
+            "NumPy and numba on one core against MATLAB with a live display: over 100 times faster",
         ),
     ]
 
@@ -1015,6 +1037,8 @@ def glue_values(results: dict) -> dict:
         "corner_measured_cm": effect["corner_pole_max_offset_cm"]["measured"],
         "corner_filtered_cm": effect["corner_pole_max_offset_cm"]["filtered"],
         "corner_over_10cm": effect["corner_pole_points_over_10cm"]["filtered"],
+        "peak_positions": results["peak_counts"]["positions"],
+        "peak_f0_mean": p2["0"]["mean"],
         "peak_f0_min": p2["0"]["min"],
         "peak_f0_max": p2["0"]["max"],
         "peak_f15_2cm": p2["15"]["mean"],
@@ -1027,6 +1051,7 @@ def glue_values(results: dict) -> dict:
         "pairs": acc["pairs"],
         "f0_rotation_median_deg": acc["thesis_f0"]["rotation_median_deg"],
         "f0_translation_max_cm": acc["thesis_f0"]["translation_max_cm"],
+        "f0_translation_p95_cm": acc["thesis_f0"]["translation_p95_cm"],
         "f15_translation_median_cm": acc["thesis_f15"]["translation_median_cm"],
         "f15_rotation_median_deg": acc["thesis_f15"]["rotation_median_deg"],
         "f15_unusable": acc["thesis_f15"]["unusable"],
