@@ -333,17 +333,17 @@ results["accuracy"] = ch.accuracy(accuracy_matchers, random_pairs)
 ch.accuracy_table(results["accuracy"]).round(3)
 
 # %% [markdown]
-# Over {glue:text}`ch03_pairs` pairs the thesis-exact matcher without the filter is unusable as
-# an odometer: its median rotation error is {glue:text}`ch03_f0_rotation_median_deg:.1f`°, and
-# its translation errors have a long tail (95th percentile
-# {glue:text}`ch03_f0_translation_p95_cm:.0f` cm, largest
-# {glue:text}`ch03_f0_translation_max_cm:.0f` cm). With filter 15 it is good to about a bin
-# ({glue:text}`ch03_f15_translation_median_cm:.1f` cm and {glue:text}`ch03_f15_rotation_median_deg:.2f`° in the median), and now and then declines
-# a match whose correlation has tied maxima ({glue:text}`ch03_f15_unusable` here). The improved
-# matcher's refinement brings it to {glue:text}`ch03_improved_translation_median_mm:.1f` mm and
+# Over {glue:text}`ch03_pairs` pairs the thesis-exact matcher without the filter is unusable as an
+# odometer: its median rotation error is {glue:text}`ch03_f0_rotation_median_deg:.1f`°, and its
+# translation errors have a long tail (95th percentile {glue:text}`ch03_f0_translation_p95_cm:.0f`
+# cm, largest {glue:text}`ch03_f0_translation_max_cm:.0f` cm). With filter 15 it is good to about a
+# bin ({glue:text}`ch03_f15_translation_median_cm:.1f` cm and
+# {glue:text}`ch03_f15_rotation_median_deg:.2f`° in the median), and now and then declines a match
+# whose correlation has tied maxima ({glue:text}`ch03_f15_unusable` here). The improved matcher's
+# refinement brings it to {glue:text}`ch03_improved_translation_median_mm:.1f` mm and
 # {glue:text}`ch03_improved_rotation_median_deg:.3f`°, level with Open3D's point-to-plane ICP
-# ({glue:text}`ch03_icp_plane_translation_median_mm:.1f` mm), which converges from zero here
-# because the motions are small; point-to-point ICP, without normals, is
+# ({glue:text}`ch03_icp_plane_translation_median_mm:.1f` mm), which converges from zero here because
+# the motions are small; point-to-point ICP, without normals, is
 # {glue:text}`ch03_icp_point_over_plane:.1f` times worse.
 #
 # ## Speed
@@ -368,19 +368,19 @@ ch.timing_table(timing_ms, ratio).round(3)
 # %% [markdown]
 # The thesis's own algorithm, with its 3600 angle bins and 400 distance bins, takes
 # {glue:text}`ch03_thesis_f15_ms:.2f` ms per pair in NumPy —
-# {glue:text}`ch03_thesis_share_of_update:.1%` of the 10 Hz budget the MATLAB version missed.
-# Its cost is a handful of FFTs of a few thousand samples. The improved matcher adds line fits
-# through every point's neighbours and a Gauss–Newton refinement over the points. Each of its steps is compiled with numba
-# (`ladar_core.kernels`): one pass over the points where NumPy needed tens of whole-array calls,
-# with the step's FFTs inside it (numpy.fft in compiled code, through rocket-fft), and the
-# refinement finds each point's correspondence by walking a beam or two from its neighbour's
-# instead of computing its bearing. That makes the improved matcher about as fast as the
-# thesis-exact one (plain NumPy) or faster ({glue:text}`ch03_improved_ms:.2f` ms here,
+# {glue:text}`ch03_thesis_share_of_update:.1%` of the 10 Hz budget the MATLAB version missed. Its
+# cost is a handful of FFTs of a few thousand samples. The improved matcher adds line fits through
+# every point's neighbours and a Gauss–Newton refinement over the points. Each of its steps is
+# compiled with numba (`ladar_core.kernels`): one pass over the points where NumPy needed tens of
+# whole-array calls, with the step's FFTs inside it (numpy.fft in compiled code, through
+# rocket-fft), and the refinement finds each point's correspondence by walking a beam or two from
+# its neighbour's instead of computing its bearing. That makes the improved matcher about as fast as
+# the thesis-exact one (plain NumPy) or faster ({glue:text}`ch03_improved_ms:.2f` ms here,
 # {glue:text}`ch03_improved_over_thesis:.2f` of its time), at
-# {glue:text}`ch03_improved_over_icp:.2f` of Open3D's point-to-plane ICP's time, at ICP's
-# accuracy or better (`make bench` gives the same comparison on 500 pairs). Timings vary by a
-# factor of about two with the machine and its load; the ratios are steadier. (In an odometry run
-# each scan is prepared once and serves as reference for the next, which saves a little more.)
+# {glue:text}`ch03_improved_over_icp:.2f` of Open3D's point-to-plane ICP's time, at ICP's accuracy
+# or better (`make bench` gives the same comparison on 500 pairs). Timings vary by a factor of about
+# two with the machine and its load; the ratios are steadier. (In an odometry run each scan is
+# prepared once and serves as reference for the next, which saves a little more.)
 #
 # ## An explorer: the real-time display (section 4.2.2)
 #
