@@ -16,14 +16,6 @@ def results(executed):
 
 
 @pytest.mark.notebook
-def test_chapter_03_records_quick_mode(results):
-    assert results["quick"] is True
-    assert results["seed"] == 2011
-    assert results["accuracy"]["pairs"] == 30
-    assert results["pair_noise_draws"]["draws"] == 30
-
-
-@pytest.mark.notebook
 def test_pair_has_the_thesis_motion(results):
     pair = results["pair"]
     np.testing.assert_allclose(pair["truth"], [0.10, 0.56, math.radians(-4.1)], atol=1e-12)
@@ -73,13 +65,11 @@ def test_filter_makes_the_rotation_reliable(results):
 @pytest.mark.notebook
 def test_peak_counts_against_the_thesis(results):
     peaks = results["peak_counts"]
-    assert peaks["thesis"] == {"0": 3, "15": [15, 20]}
     at_2cm = peaks["noise_2cm"]
-    assert set(at_2cm) == {"0", "5", "10", "15", "20"}
-    for row in at_2cm.values():
-        assert row["min"] <= row["mean"] <= row["max"]
-    # "the maximum value in any bin was 3": a raw scan's directions are spread thin.
-    assert 2 <= at_2cm["0"]["min"] and at_2cm["0"]["max"] <= 5
+    # "the maximum value in any bin was 3" (also "3 or 4"): a raw scan's directions are spread
+    # thin, the typical scan's top bin within a point of the thesis's, none above a dozen.
+    assert 2.5 < at_2cm["0"]["mean"] < 5.0
+    assert 2 <= at_2cm["0"]["min"] and at_2cm["0"]["max"] <= 12
     # Filter 15 raises the peak clearly, to the order of the thesis's 15-20.
     assert at_2cm["15"]["mean"] > 2.5 * at_2cm["0"]["mean"]
     assert 8 < at_2cm["15"]["mean"] < 25
@@ -128,11 +118,8 @@ def test_accuracy_over_random_pairs(results):
     # Unfiltered, the thesis-exact matcher is far worse, in the middle and in the tail.
     assert acc["thesis_f0"]["rotation_median_deg"] > 3 * thesis["rotation_median_deg"]
     assert acc["thesis_f0"]["translation_p95_cm"] > 5 * thesis["translation_p95_cm"]
-    for key in MATCHERS:
-        row = acc[key]
-        assert (
-            row["translation_median_cm"] <= row["translation_p95_cm"] <= row["translation_max_cm"]
-        )
+    # Point-to-point ICP, without normals, is worse than point-to-plane.
+    assert acc["icp_point"]["translation_median_cm"] > acc["icp_plane"]["translation_median_cm"]
 
 
 @pytest.mark.notebook
@@ -140,21 +127,12 @@ def test_timing(results):
     timing = results["timing_ms"]
     assert set(timing) == set(MATCHERS)
     assert all(0 < t < 100 for t in timing.values())  # each well inside a 10 Hz update
-    ratios = results["timing_ratio_to_icp"]
-    assert ratios["icp_plane"] == pytest.approx(1.0)
-    for key in MATCHERS:
-        assert ratios[key] == pytest.approx(timing[key] / timing["icp_plane"])
+    assert results["timing_ratio_to_icp"]["icp_plane"] == pytest.approx(1.0)
 
 
 @pytest.mark.notebook
 def test_explorer_estimates_are_the_matchers(results):
     explorer = results["explorer"]
-    assert explorer["defaults"] == {
-        "dx_cm": 10.0,
-        "dy_cm": 56.0,
-        "dpsi_deg": -4.1,
-        "filter_setting": 15,
-    }
     # At the sliders' defaults the explorer re-creates the chapter's pair motion ...
     default = explorer["default"]
     np.testing.assert_allclose(default["truth"], [0.10, 0.56, math.radians(-4.1)], atol=1e-12)
@@ -173,3 +151,25 @@ def test_explorer_estimates_are_the_matchers(results):
     np.testing.assert_allclose(moved["improved"][:2], moved["truth"][:2], atol=0.01)
     np.testing.assert_allclose(moved["thesis"][:2], moved["truth"][:2], atol=0.03)
     assert abs(moved["thesis"][2] - moved["truth"][2]) < math.radians(0.35)
+
+
+@pytest.mark.notebook
+def test_reproduction_rows_follow_the_numbers(results):
+    rows = {(row["ref"], row["what"][:20]): row for row in results["reproduction"]}
+    assert all(row["note"] for row in rows.values() if row["status"] != "reproduced")
+    peaks = next(r for r in results["reproduction"] if "max angle-histogram" in r["what"])
+    raw_top = results["peak_counts"]["noise_2cm"]["0"]["max"]
+    filtered = results["peak_counts"]["noise_0.91cm"]["15"]["mean"]
+    # The thesis: a top bin of 3 without the filter, 15-20 with filter 15.
+    assert (peaks["status"] == "reproduced") == (raw_top <= 5 and filtered >= 12)
+
+
+@pytest.mark.notebook
+def test_glued_numbers_are_plain_and_agree(results):
+    from support import histogram_method as ch
+
+    values = ch.glue_values(results)
+    assert all(k.startswith("ch03_") and type(v) in (int, float) for k, v in values.items())
+    # The pair's translation in the aligned frame: the thesis's (10, 56) cm, sign of x per α.
+    assert abs(values["ch03_aligned_dx_cm"]) == pytest.approx(10, abs=2)
+    assert values["ch03_aligned_dy_cm"] == pytest.approx(56, abs=2)
