@@ -7,11 +7,11 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from support import histogram_method as ch
 
 from ladar_core.frames import compose, relative
 from ladar_core.sim.scene import builtin_scene
 from ladar_core.sim.sensors import get_sensor
+from support import histogram_method as ch
 
 
 @pytest.fixture(scope="module")
