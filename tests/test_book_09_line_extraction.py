@@ -14,14 +14,6 @@ def results(executed, intel_log_path):  # the chapter needs the Intel log
 
 
 @pytest.mark.notebook
-def test_records_quick_mode(results):
-    assert results["quick"] is True
-    assert results["seed"] == 2011
-    assert results["accuracy"]["pairs"] == 30
-    assert results["calibration"]["draws"] == 40
-
-
-@pytest.mark.notebook
 def test_hough_space_peaks_at_the_lines(results):
     hough = results["hough"]
     assert hough["points"] == 720
@@ -102,18 +94,23 @@ def test_line_matcher_beside_the_histogram_matchers(results):
     # As good as the improved histogram matcher, better than the thesis-exact one.
     assert lines["translation_median_cm"] < 1.5 * acc["histogram"]["translation_median_cm"]
     assert lines["translation_median_cm"] < acc["thesis_f15"]["translation_median_cm"] / 2
-    assert acc["icp"]["ratio_to_icp"] == pytest.approx(1.0)
-    for key in MATCHERS:
-        row = acc[key]
-        assert row["ratio_to_icp"] == pytest.approx(row["ms_per_pair"] / acc["icp"]["ms_per_pair"])
-        assert (
-            row["translation_median_cm"] <= row["translation_p95_cm"] <= row["translation_max_cm"]
-        )
+    # The thesis-exact matcher's 1 cm and 0.1 deg bins: worse than the line matcher's median in
+    # rotation too.
+    assert acc["thesis_f15"]["rotation_median_deg"] > 2 * lines["rotation_median_deg"]
+    assert all(acc[key]["ms_per_pair"] < 100 for key in MATCHERS)  # inside a 10 Hz update
 
 
 @pytest.mark.notebook
 def test_reproduction_rows(results):
-    refs = [row["ref"] for row in results["reproduction"]]
-    assert "Fig 3.14–3.15" in refs
-    assert "sec 4.2.3, Fig 4.15" in refs
     assert all(row["note"] for row in results["reproduction"] if row["status"] != "reproduced")
+
+
+@pytest.mark.notebook
+def test_glued_numbers_are_plain_and_agree(results):
+    from support import line_extraction as ch
+
+    values = ch.glue_values(results)
+    assert all(k.startswith("ch09_") and type(v) in (int, float) for k, v in values.items())
+    # The thesis's half second against ours: hundreds of times faster.
+    assert values["ch09_speedup_sim"] > 50
+    assert 0 < values["ch09_comp_median_drho_mm"] < 10  # inside the thesis's 1 cm

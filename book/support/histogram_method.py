@@ -1022,7 +1022,6 @@ def glue_values(results: dict) -> dict:
         "aligned_dy_cm": pair["thesis_f15_aligned_translation_cm"][1],
         "truth_aligned_dx_cm": pair["truth_aligned_cm"][0],
         "truth_aligned_dy_cm": pair["truth_aligned_cm"][1],
-        "f15_theta_deg": math.degrees(methods["thesis_f15"]["pose"][2]),
         "f15_error_cm": methods["thesis_f15"]["error_translation_cm"],
         "f15_error_deg": abs(methods["thesis_f15"]["error_heading_deg"]),
         "f0_error_deg": abs(methods["thesis_f0"]["error_heading_deg"]),

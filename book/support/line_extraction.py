@@ -1,7 +1,8 @@
-"""Chapter 9 (line extraction): its experiments, figures and tables.
+"""Chapter 9 (line extraction): the Hough space, the extractor's steps, its calibration, real
+scans of the Intel log, speed, and the line matcher beside the others.
 
-Every function takes its random generator from the chapter (one stream per section), so the
-chapter decides the seeds and this module draws in the order the chapter's results depend on.
+The chapter passes in its random streams; what is drawn, and in which order, is as it was when
+the chapter did it itself.
 """
 
 from __future__ import annotations
@@ -685,7 +686,6 @@ def glue_values(results: dict) -> dict:
     acc, timing_ms = results["accuracy"], results["timing_ms"]
     motion = fig415["motion_between_scans"]
     values = {
-        "hough_points": hough["points"],
         "hough_share_min": min(hough["peak_share_of_line_points"]),
         "hough_share_max": max(hough["peak_share_of_line_points"]),
         "windows": results["windows"]["windows"],
@@ -698,7 +698,6 @@ def glue_values(results: dict) -> dict:
         "cal_lines": cal["lines"],
         "cal_within_rho": cal["within_2_sigma_rho"],
         "cal_within_theta": cal["within_2_sigma_theta"],
-        "cal_noise_free_rho_m": cal["noise_free_max_rho_error_m"],
         "fig415_scan": fig415["scans"][0],
         "fig415_corresponding": fig415["corresponding"],
         "fig415_dx_cm": 100 * motion[0],
@@ -709,7 +708,6 @@ def glue_values(results: dict) -> dict:
         "comp_median_drho_mm": 10 * comp["median_drho_cm"],
         "comp_within": comp["within_thesis"],
         "long_within": long["within_thesis"],
-        "long_median_dtheta_deg": long["median_dtheta_deg"],
         "raw_median_dtheta_deg": raw["median_dtheta_deg"],
         "raw_within": raw["within_thesis"],
         "extract_sim_ms": timing_ms["extract_sim_ms"],
