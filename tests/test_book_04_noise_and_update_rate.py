@@ -13,23 +13,12 @@ def results(executed):
 
 
 @pytest.mark.notebook
-def test_chapter_04_records_quick_mode(results):
-    assert results["quick"] is True
-    assert results["seed"] == 2011
-    assert (results["trials"], results["improved_trials"], results["duration_s"]) == (3, 1, 12.0)
-    # 11 thesis-exact settings x 3, 7 improved x 1, 2 noise-free x 1.
-    assert results["sweep"]["trials"] == 42
-    assert results["sweep"]["computed"] + results["sweep"]["cached"] == 42
-
-
-@pytest.mark.notebook
 def test_noise_levels(results):
     noise = results["noise"]
     # Without noise only the bins' rounding is left: centimetres (thesis-exact), millimetres.
     assert noise["thesis_0cm"]["position_median_cm"] < 5.0
     assert abs(noise["thesis_0cm"]["heading_mean_deg"]) < 0.5
     assert noise["improved_0cm"]["position_median_cm"] < 1.0
-    assert noise["thesis_0cm"]["trials"] == 1 and noise["thesis_2cm"]["trials"] == 3
     # More noise, more error.
     thesis = [noise[f"thesis_{n}cm"]["position_median_cm"] for n in ("0", "2", "3.8")]
     assert thesis[0] < thesis[1] < thesis[2]
@@ -47,7 +36,8 @@ def test_update_rate_on_profile_1(results):
     assert set(thesis) == set(RATES)
     # Fig 4.3: 5 Hz ends closer to the truth than 10 Hz (half the matches, half the rounding).
     assert thesis["5Hz"]["position_median_cm"] < thesis["10Hz"]["position_median_cm"]
-    assert results["rates_profile1_trend"]["5Hz_beats_10Hz_median"] is True
+    # ... and 1 Hz too, in the median ("1 and 5 Hz perform similar, and better than the 10 Hz").
+    assert thesis["1Hz"]["position_median_cm"] < thesis["10Hz"]["position_median_cm"]
     improved = results["rates_profile1"]["improved"]
     assert improved["10Hz"]["position_median_cm"] < 3.0
     assert improved["10Hz"]["position_median_cm"] < thesis["10Hz"]["position_median_cm"] / 4
@@ -72,13 +62,13 @@ def test_fig_4_5_the_window_and_not_the_noise(results):
     steps = fig["largest_1Hz_step_m"]
     assert steps["profile3"] < 2.0 < steps["profile3_faster"]  # half the 4 m window
     normal, faster = fig["profile3"], fig["profile3_faster"]
-    assert normal["trials"] == faster["trials"] == 3
-    # Flown faster, every trial's x is wrong at the matches of 9 and 10 s, and heading is right.
-    assert faster["9s"]["x_wrong"] == faster["10s"]["x_wrong"] == 3
+    # Flown faster, every trial's x is wrong at the matches of 9 and 10 s, and heading is right
+    # (the thesis: "none of the 25 trials estimates a correct translation").
+    assert faster["9s"]["x_wrong"] == faster["10s"]["x_wrong"] == faster["trials"]
     assert faster["x_right_at_9_and_10s"] == 0
     assert faster["9s"]["heading_wrong"] == faster["10s"]["heading_wrong"] == 0
     # At our 1.6 m/s the 1 Hz steps stay inside the window.
-    assert normal["x_right_at_9_and_10s"] >= 2
+    assert normal["x_right_at_9_and_10s"] >= normal["trials"] - 1
 
 
 @pytest.mark.notebook
@@ -94,13 +84,17 @@ def test_hallway_half_turn_peak(results):
 def test_window_aliases_only_at_1_hz(results):
     # A jump of the error by more than 2 m between two scans: 10 Hz steps (16 cm) cannot alias.
     assert results["rates_profile1"]["thesis"]["10Hz"]["window_aliases"] == 0
-    assert results["fig4_5"]["profile3_faster"]["trials_with_x_jump"] == 3
+    faster = results["fig4_5"]["profile3_faster"]
+    assert faster["trials_with_x_jump"] == faster["trials"]
 
 
 @pytest.mark.notebook
-def test_thesis_values_and_the_comparison_are_recorded(results):
-    assert results["thesis"]["fig4_5_x_right_at_9_and_10s"] == 0
-    assert results["thesis"]["trials"] == 25
-    rows = results["comparison"]
-    assert len(rows) == 7
-    assert all(set(row) == {"quantity", "thesis", "ours", "difference"} for row in rows)
+def test_reproduction_rows_follow_the_numbers(results):
+    # The status of each row is computed; check it against the numbers it rests on.
+    rows = {(r["ref"], r["what"]): r["status"] for r in results["reproduction"]}
+    thesis = results["rates_profile1"]["thesis"]
+    five = thesis["5Hz"]["position_median_cm"] < thesis["10Hz"]["position_median_cm"]
+    assert rows[("Fig 4.3", "update rate on Profile 1: 5 Hz against 10 Hz")] == (
+        "reproduced" if five else "differs"
+    )
+    assert all(r["status"] == "reproduced" or r["note"] for r in results["reproduction"])
