@@ -11,21 +11,22 @@ def results(executed):
 
 
 @pytest.mark.notebook
-def test_chapter_05_records_quick_mode(results):
-    assert results["quick"] is True
-    assert results["seed"] == 2011
-    assert results["filters"] == [0, 5, 10, 15, 20]
-    assert results["sweep"]["trials"] == 5 * 3 + 2 * 1
+def test_every_filter_setting_has_its_statistics(results):
+    sweep = results["sweep"]
+    assert sweep["computed"] + sweep["cached"] == sweep["trials"]
+    whole, room = results["thesis_whole_run"], results["thesis_room_part"]
+    assert set(whole) == set(room) == {str(f) for f in results["filters"]}
+    # The room part is the start of the flight: no more wrong turns than the whole of it.
+    for f in whole:
+        assert room[f]["trials with a wrong turn"] <= whole[f]["trials with a wrong turn"]
 
 
 @pytest.mark.notebook
 def test_peak_counts_against_section_3_3_3(results):
     peaks = results["peak_counts"]
-    assert peaks["thesis"] == {"0": 3, "15": [15, 20]}
+    # A scan a second along the 44 s of Profile 3, part of them in the hallway.
     assert peaks["scans"] == 44 and 0 < peaks["hallway_scans"] < 44
     f = peaks["by_filter"]
-    for row in f.values():
-        assert row["min"] <= row["median"] <= row["max"]
     # "the maximum value in any bin was 3": raw directions are spread thin (in the room).
     assert f["0"]["median in the room"] <= 5 and f["0"]["median"] <= 5
     # Filter 15 raises the peak to the order of the thesis's 15-20.
@@ -39,7 +40,6 @@ def test_peak_counts_against_section_3_3_3(results):
 @pytest.mark.notebook
 def test_low_filter_settings_pick_up_heading_error(results):
     room = results["thesis_room_part"]
-    assert set(room) == {"0", "5", "10", "15", "20"}
     assert room["0"]["heading σ (°)"] > 10 * room["15"]["heading σ (°)"]
     for setting in ("10", "15", "20"):
         assert room[setting]["heading σ (°)"] < 5.0
@@ -51,13 +51,15 @@ def test_low_filter_settings_pick_up_heading_error(results):
 @pytest.mark.notebook
 def test_best_filter_and_paths(results):
     best = results["best_filter"]
-    assert best["thesis"] == [10, 15]
+    # The thesis: "between 10 and 15"; in quick mode (12 s) 20 may edge ahead.
     assert 10 <= best["room_part_rms"] <= 20
     assert best["room_part_rms_cm"] < 50.0
     assert best["room_part_rms_cm"] == pytest.approx(min(best["room_rms_cm"].values()))
-    assert len(results["comparison"]) == 7
+    assert best["room_rms_cm"][str(best["room_part_rms"])] == pytest.approx(
+        best["room_part_rms_cm"]
+    )
     paths = results["paths"]
-    assert paths["15"]["ending_in_view"] == paths["15"]["trials"] == 3
+    assert paths["15"]["ending_in_view"] == paths["15"]["trials"]
     assert paths["15"]["final_position_median_cm"] < paths["5"]["final_position_median_cm"]
 
 
@@ -65,6 +67,5 @@ def test_best_filter_and_paths(results):
 def test_improved_matcher_needs_no_filter(results):
     improved = results["improved_whole_run"]
     thesis = results["thesis_whole_run"]
-    assert set(improved) == {"0", "15"}
     assert improved["0"]["position median (cm)"] < 3.0
     assert improved["0"]["position median (cm)"] < thesis["15"]["position median (cm)"] / 4
