@@ -167,12 +167,11 @@ ch.stats_table(results["fig4_11"], "Fig 4.11: errors at the end of Profile 4 (ro
 # From top to bottom: x, y and heading error along the room's axes; the line is the mean over
 # trials, the shaded band ± one σ, the grey stretch the time in the hallway. The means of 2D and
 # 3D run close together, well inside each other's bands, as the thesis found. Now follow the
-# width of the bands: they grow alike until the 3D band widens in a step — the largest gain of
-# the 3D position spread over the 2D one from one scan to the next, {glue:text}`ch06_p4_gap_step_cm:.0f` cm,
-# is at {glue:text}`ch06_p4_gap_step_s:.1f` s — and stays wider to the end: the thesis's "more
-# spread out ... especially towards the end in the Y direction". At the end the 3D σ in y is
-# {glue:text}`ch06_p4_ratio_y_final:.2f` times the 2D one; the ratios below put numbers on the
-# rest.
+# width of the bands: they grow alike for a while, then the 3D band widens in a step and stays
+# wider — where, the tilt below shows. The thesis's "more spread out ... especially towards the
+# end in the Y direction" is a statement about the end: there the 3D σ in y is
+# {glue:text}`ch06_p4_ratio_y_final:.2f` times the 2D one, in x
+# {glue:text}`ch06_p4_ratio_x_final:.2f` times; the ratios below put numbers on the rest.
 #
 # ## Fig 4.12: Profile 1, 2 cm noise, filter 10
 
@@ -186,9 +185,8 @@ results["fig4_12"] = runs.record_figure("P1", thesis)
 ch.stats_table(results["fig4_12"], "Fig 4.12: errors at the end of Profile 1 (rotation ≤ 45°)")
 
 # %% [markdown]
-# Again x, y and heading from top to bottom. The means stay together; at
-# {glue:text}`ch06_p1_gap_step_s:.1f` s the 3D spread gains most on the 2D one, and at the end
-# the 3D σ is {glue:text}`ch06_p1_ratio_y_final:.2f` times the 2D one in y and
+# Again x, y and heading from top to bottom. The means stay together; at the end the 3D σ is
+# {glue:text}`ch06_p1_ratio_y_final:.2f` times the 2D one in y and
 # {glue:text}`ch06_p1_ratio_x_final:.2f` times in x. Whether the thesis's "larger ending
 # standard deviation" of 3D holds is a matter of these ratios: each σ rests on
 # {glue:text}`ch06_trials` trials and is uncertain by about
@@ -204,7 +202,7 @@ ch.ratio_table(results)
 # Chapter 2 measured what tilt does to a scan (eq 3.7, Fig 3.11): a beam in a plane tilted by θ
 # meets a wall at D / cos θ instead of D, so every wall seems a little further away, more so the
 # further it is and the more the vehicle leans; and a tilted beam's horizontal direction shifts
-# as well, which moves beams that graze a wall by much more. During a braking manoeuvre of 5–8°
+# as well, which moves beams that graze a wall by much more. During a hard braking manoeuvre
 # the walls of the room stretch by centimetres, unevenly across the scan. The matcher takes the
 # stretched distances at face value: the translation it correlates is off by that amount, and
 # the walls' directions, hence the heading, slightly. The error comes and goes with the
@@ -218,12 +216,14 @@ plt.show()
 
 # %% [markdown]
 # Compare the top and the bottom panels of {numref}`fig-06-tilt-and-spread`: the 3D spread
-# (orange) leaves the 2D one (blue) in steps, and the largest steps sit near the tilt's peaks —
-# the tilt peaks at {glue:text}`ch06_p4_tilt_peak_deg:.0f`° at
-# {glue:text}`ch06_p4_tilt_peak_s:.1f` s on Profile 4 and at
-# {glue:text}`ch06_p1_tilt_peak_deg:.0f`° at {glue:text}`ch06_p1_tilt_peak_s:.1f` s on Profile
-# 1, a hard braking manoeuvre each, against the largest steps of the spread at
-# {glue:text}`ch06_p4_gap_step_s:.1f` s and {glue:text}`ch06_p1_gap_step_s:.1f` s. Between the
+# (orange) leaves the 2D one (blue) in steps, and the steps sit where the tilt peaks. The tilt
+# peaks at {glue:text}`ch06_p4_tilt_peak_deg:.0f`° at {glue:text}`ch06_p4_tilt_peak_s:.1f` s
+# on Profile 4 and at {glue:text}`ch06_p1_tilt_peak_deg:.0f`° at
+# {glue:text}`ch06_p1_tilt_peak_s:.1f` s on Profile 1, a hard braking manoeuvre each; in the
+# two seconds around these peaks the 3D spread gains {glue:text}`ch06_p4_gap_gain_cm:.0f` cm
+# and {glue:text}`ch06_p1_gap_gain_cm:.0f` cm on the 2D one, and it ends
+# {glue:text}`ch06_p4_gap_final_cm:.0f` cm and {glue:text}`ch06_p1_gap_final_cm:.0f` cm above
+# it (a negative number: below). Between the
 # peaks the two curves grow alike. The same noise draws enter the 2D and the 3D run of a trial,
 # so the gap is the tilt's doing: a few scans matched while the vehicle leans hardest are enough
 # to set some trials off by decimetres, and those offsets stay. The thesis's verdict that these
@@ -242,8 +242,9 @@ ch.realistic_table(results["realistic_scans"], TRIALS)
 # %% [markdown]
 # With the beams spread over the revolution a scan taken while moving and turning is bent, and
 # matched as if taken from one pose every pair adds an error that does not cancel: the final
-# position errors are {glue:text}`ch06_realistic_ratio_min:.1f`–{glue:text}`ch06_realistic_ratio_max:.1f`
-# times those of snapshot scans, and the heading drifts by several degrees in one direction (the
+# position errors are
+# {glue:text}`ch06_realistic_ratio_min:.1f`–{glue:text}`ch06_realistic_ratio_max:.1f` times
+# those of snapshot scans, and the heading drifts by several degrees in one direction (the
 # mean, not only the σ, moves). The thesis's figures show nothing of this size, which is one
 # reason to think its simulator cast snapshot scans; a real vehicle would need the scans
 # de-skewed, as the improved matcher does.
@@ -290,7 +291,7 @@ ch.comparison_table(results, TRIALS)
 results["reproduction"] = ch.reproduction(results, TRIALS)
 for key, value in ch.glue_values(runs, results, DURATION).items():
     glue(key, value, display=False)
-write_results(RESULTS_DIR, "06_2d_vs_3d", results)
+_ = write_results(RESULTS_DIR, "06_2d_vs_3d", results)
 
 # %% [markdown]
 # ## Recap

@@ -103,7 +103,9 @@ def setting_groups(figures: dict, trials: int, realistic_trials: int, improved_t
     list of (list of Trial, int)
         As :func:`ladar_core.evaluation.experiments.sweeps` takes them.
     """
-    improved = [setting(figures, p, "improved", "realistic", m) for p in figures for m in IMPROVED_MODES]
+    improved = [
+        setting(figures, p, "improved", "realistic", m) for p in figures for m in IMPROVED_MODES
+    ]
     snapshot = [
         setting(figures, p, method, "snapshot", m)
         for p in figures
@@ -147,7 +149,10 @@ class Outcome:
 
     def sweep_record(self, seconds: float) -> dict:
         """The sweep's counts of trials (all, computed, from the cache) and its wall time."""
-        return {**{k: self.swept.attrs[k] for k in ("trials", "computed", "cached")}, "seconds": seconds}
+        return {
+            **{k: self.swept.attrs[k] for k in ("trials", "computed", "cached")},
+            "seconds": seconds,
+        }
 
     def band(self, label: str) -> pd.DataFrame:
         """The mean and σ over trials along the run of one setting."""
@@ -179,10 +184,15 @@ class Outcome:
         """Wrong turns per snapshot setting (keys ``p4_exact_2d`` …), and when and where Profile
         4's first ones happened (``p4_first_time_s``: earliest and latest; ``p4_in_hallway``)."""
         labels = [
-            f"{p} {m} snapshot {mode}" for p in PROFILES for m in ("exact", "bounded") for mode in MODES
+            f"{p} {m} snapshot {mode}"
+            for p in PROFILES
+            for m in ("exact", "bounded")
+            for mode in MODES
         ]
         out = {
-            label.replace(" snapshot", "").replace(" ", "_").lower(): self.final_stats(label)["wrong_turns"]
+            label.replace(" snapshot", "").replace(" ", "_").lower(): self.final_stats(label)[
+                "wrong_turns"
+            ]
             for label in labels
         }
         wrong = self.turns[self.turns["label"].str.contains(" exact ") & self.turns["failed"]]
@@ -203,7 +213,9 @@ class Outcome:
                 both = exact.merge(bounded, on=["replicate", "time"], suffixes=("", "_b"))
                 first = select_rows(self.turns, label=f"{profile} exact snapshot {mode}")
                 first = first.set_index("replicate")
-                rescued = both.loc[~both["usable"] & both["usable_b"]].groupby("replicate")["time"].min()
+                rescued = (
+                    both.loc[~both["usable"] & both["usable_b"]].groupby("replicate")["time"].min()
+                )
                 split = pd.concat([first["first_time"], rescued], axis=1).min(axis=1)
                 before = both["time"] < both["replicate"].map(split).fillna(np.inf)
                 columns = ["ex", "ey", "eheading"]
@@ -308,14 +320,16 @@ class Outcome:
         fig.tight_layout()
         return fig
 
-    def spread_gap(self, profile: str) -> dict:
-        """Where the 3D position spread √(σx² + σy²) gains most on the 2D one from one scan to
-        the next (``step_at_s``, ``step_cm``)."""
-        spreads = [self._position_spread(f"{profile} bounded snapshot {m}") for m in MODES]
-        (time, s2), (_, s3) = spreads
-        step = np.diff(s3 - s2)
-        at = int(np.argmax(step))
-        return {"step_at_s": float(time[at + 1]), "step_cm": float(step[at])}
+    def spread_gap(self, profile: str, around_s: float, half_width_s: float = 1.0) -> dict:
+        """The 3D position spread √(σx² + σy²) less the 2D one (bounded search, snapshot scans):
+        what it gains from ``half_width_s`` before to ``half_width_s`` after ``around_s``
+        (``gain_cm``), and its value at the end (``final_cm``)."""
+        (time, s2), (_, s3) = (
+            self._position_spread(f"{profile} bounded snapshot {m}") for m in MODES
+        )
+        gap = s3 - s2
+        before, after = np.interp([around_s - half_width_s, around_s + half_width_s], time, gap)
+        return {"gain_cm": float(after - before), "final_cm": float(gap[-1])}
 
     def _position_spread(self, label: str):
         band = self.band(label)
@@ -339,7 +353,9 @@ class Outcome:
             axes[1, col].legend(loc="upper left")
             if duration is not None:
                 axes[0, col].set_xlim(0, duration)
-        fig.suptitle("Tilt along the profiles (top) and the spread of the position error over trials")
+        fig.suptitle(
+            "Tilt along the profiles (top) and the spread of the position error over trials"
+        )
         fig.tight_layout()
         return fig
 
@@ -361,7 +377,9 @@ class Outcome:
 
 def tilt_deg(trajectory):
     """Times (s) and tilt (roll and pitch combined, degrees) along a trajectory."""
-    return trajectory.times, np.degrees(np.hypot(trajectory.attitudes[:, 0], trajectory.attitudes[:, 1]))
+    return trajectory.times, np.degrees(
+        np.hypot(trajectory.attitudes[:, 0], trajectory.attitudes[:, 1])
+    )
 
 
 def tilt_peak(trajectory, duration=None) -> dict:
@@ -373,18 +391,22 @@ def tilt_peak(trajectory, duration=None) -> dict:
     return {"deg": float(tilt[at]), "at_s": float(times[at])}
 
 
-STATS_COLUMNS = {"wrong_turns": "wrong turns", "degenerate_per_trial": "degenerate matches per trial"}
+STATS_LABELS = {
+    "wrong_turns": "wrong turns",
+    "degenerate_per_trial": "degenerate matches per trial",
+}
 
 
-def stats_table(rows: dict, caption: str):
-    """A display table of :meth:`Outcome.final_stats` dicts, one row per entry."""
-    summary = {name: {k: v for k, v in row.items() if k not in STATS_COLUMNS} for name, row in rows.items()}
-    table = summary_table(summary, caption=caption).data
-    for key, column in STATS_COLUMNS.items():
-        if all(key in row for row in rows.values()):
-            table[column] = [rows[name][key] for name in table.index]
-    counts = [c for c in ("trials", "wrong turns") if c in table.columns]
-    return table.style.format("{:.1f}").format("{:.0f}", subset=counts).set_caption(caption)
+def _display(key: str) -> str:
+    """``"p4_3d_levelled"`` as ``"P4 3D levelled"``."""
+    return " ".join(w.upper() if w[:1] in "p23" else w for w in key.split("_"))
+
+
+def stats_table(entry: dict, caption: str):
+    """A display table of the :meth:`Outcome.final_stats` dicts among ``entry``'s values (a
+    figure's record or :meth:`Outcome.improved`), one row per setting."""
+    rows = {_display(k): v for k, v in entry.items() if isinstance(v, dict) and "trials" in v}
+    return summary_table(rows, caption=caption, labels=STATS_LABELS)
 
 
 def ratio_table(results: dict):
@@ -415,14 +437,18 @@ def realistic_table(realistic: dict, trials: int):
         "ratio of |position|",
         "realistic trials",
     ]
-    return table.style.format("{:.1f}").format("{:.0f}", subset=["realistic trials"]).set_caption(
-        f"Final errors: snapshot scans ({trials} trials) vs realistic scans, thesis matcher "
-        "(rotation ≤ 45°)"
+    return (
+        table.style.format("{:.1f}")
+        .format("{:.0f}", subset=["realistic trials"])
+        .set_caption(
+            f"Final errors: snapshot scans ({trials} trials) vs realistic scans, thesis matcher "
+            "(rotation ≤ 45°)"
+        )
     )
 
 
 def verdict(ratio: float) -> str:
-    """"wider", "narrower" or "about equal" for a σ ratio."""
+    """ "wider", "narrower" or "about equal" for a σ ratio."""
     return "wider" if ratio > WIDER else ("narrower" if ratio < 1 / WIDER else "about equal")
 
 
@@ -454,7 +480,12 @@ def comparison_table(results: dict, trials: int):
     wt, real_p1 = results["wrong_turns"], results["realistic_scans"]["p1_2d"]
     similar = "means differ by less than the spread of single trials"
     rows = [
-        ["Fig 4.11 (P4, 4 cm, f15): final means", "very similar, often coinciding", _means(f11), similar],
+        [
+            "Fig 4.11 (P4, 4 cm, f15): final means",
+            "very similar, often coinciding",
+            _means(f11),
+            similar,
+        ],
         [
             "Fig 4.11: spread",
             "3D more spread out, especially y at the end",
@@ -563,10 +594,10 @@ def glue_values(outcome: Outcome, results: dict, duration=None) -> dict:
         ratio = results[figure]["sigma_ratio_3d_over_2d"]
         for axis in ("x", "y"):
             values[f"ch06_{profile.lower()}_ratio_{axis}_final"] = float(ratio[f"{axis}_final"])
-        step = outcome.spread_gap(profile)
         peak = tilt_peak(outcome.flights[TRAJECTORIES[profile]].trajectory, duration)
-        values[f"ch06_{profile.lower()}_gap_step_s"] = step["step_at_s"]
-        values[f"ch06_{profile.lower()}_gap_step_cm"] = step["step_cm"]
+        gap = outcome.spread_gap(profile, peak["at_s"])
+        values[f"ch06_{profile.lower()}_gap_gain_cm"] = gap["gain_cm"]
+        values[f"ch06_{profile.lower()}_gap_final_cm"] = gap["final_cm"]
         values[f"ch06_{profile.lower()}_tilt_peak_deg"] = peak["deg"]
         values[f"ch06_{profile.lower()}_tilt_peak_s"] = peak["at_s"]
     return {k: v if isinstance(v, int) else float(v) for k, v in values.items()}
