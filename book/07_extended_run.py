@@ -151,8 +151,8 @@ plt.show()
 # hallway visits, faint purple ones the three 20 s transits. Three things to look at:
 #
 # * the heading band (bottom) widens steadily, by {glue:text}`ch07_heading_std_deg_per_min:.1f`°
-#   of σ per minute against the thesis's ±2° per minute, while the mean stays within a degree or
-#   two of zero;
+#   of σ per minute against the thesis's ±2° per minute, while the mean ends
+#   {glue:text}`ch07_heading_mean_deg:+.1f`° from zero;
 # * the position bands do not widen steadily: the y band balloons in each hallway visit and
 #   on the second pass along the room, and shrinks again afterwards — the thesis's "periodic
 #   growth and decay of the standard deviations ... according to what portion of the profile is
