@@ -6,8 +6,8 @@ import math
 from types import SimpleNamespace
 
 import numpy as np
-import pandas as pd
 import pytest
+from synthetic_sweeps import StillStart, swept, trial_frame
 
 from support import extended_run as ch
 
@@ -15,49 +15,13 @@ TIMES = np.round(np.arange(0.0, 120.05, 0.5), 10)  # two minutes
 TRAJECTORY = "+".join(ch.PARTS)
 
 
-class _Still:
-    """A stand-in for the joined flight: starts at the origin facing east."""
-
-    start = 0.0
-
-    def to_2d(self):
-        return self
-
-    def interpolate(self, t):
-        return np.zeros(3)
-
-
 def _trial(label, replicate, ex, ey, eheading):
-    n = TIMES.size
-    ex, ey, eheading = (np.broadcast_to(np.asarray(v, dtype=float), n) for v in (ex, ey, eheading))
-    return pd.DataFrame(
-        {
-            "label": label,
-            "trajectory": TRAJECTORY,
-            "replicate": replicate,
-            "seed": replicate,
-            "time": TIMES,
-            "x_true": 0.0,
-            "y_true": 0.0,
-            "x_est": ex,
-            "y_est": ey,
-            "heading_true": 0.0,
-            "heading_est": eheading,
-            "ex": ex,
-            "ey": ey,
-            "epos": np.hypot(ex, ey),
-            "eheading": eheading,
-            "usable": True,
-            "degenerate": False,
-        }
-    )
+    return trial_frame(label, TRAJECTORY, replicate, TIMES, ex, ey, eheading)
 
 
 def _outcome(frames, hallway_s=((40.0, 50.0),)):
-    swept = pd.concat(frames, ignore_index=True)
-    swept.attrs.update(trials=swept.groupby(["label", "replicate"]).ngroups, computed=0, cached=1)
-    flight = SimpleNamespace(trajectory=_Still(), hallway_s=list(hallway_s))
-    return ch.Outcome(swept, flight)
+    flight = SimpleNamespace(trajectory=StillStart(), hallway_s=list(hallway_s))
+    return ch.Outcome(swept(frames), flight)
 
 
 def test_thesis_x_error_inferred_from_its_length_and_y():

@@ -6,57 +6,24 @@ import math
 from types import SimpleNamespace
 
 import numpy as np
-import pandas as pd
 import pytest
+from synthetic_sweeps import StillStart, swept, trial_frame
 
 from support import sim_2d_vs_3d as ch
 
 TIMES = np.round(np.arange(0.0, 3.05, 0.1), 10)
 
 
-class _Still:
-    """A stand-in for a replayed flight: starts at the origin facing east."""
-
-    start = 0.0
-
-    def to_2d(self):
-        return self
-
-    def interpolate(self, t):
-        return np.zeros(3)
-
-
 def _trial(label, replicate, ex, ey, eheading, usable=None):
-    n = TIMES.size
-    ex, ey, eheading = (np.broadcast_to(np.asarray(v, dtype=float), n) for v in (ex, ey, eheading))
-    return pd.DataFrame(
-        {
-            "label": label,
-            "trajectory": "profile4" if label.startswith("P4") else "profile1",
-            "replicate": replicate,
-            "seed": replicate,
-            "time": TIMES,
-            "x_true": 0.0,
-            "y_true": 0.0,
-            "x_est": ex,
-            "y_est": ey,
-            "heading_true": 0.0,
-            "heading_est": eheading,
-            "ex": ex,
-            "ey": ey,
-            "epos": np.hypot(ex, ey),
-            "eheading": eheading,
-            "usable": True if usable is None else usable,
-            "degenerate": False,
-        }
+    trajectory = "profile4" if label.startswith("P4") else "profile1"
+    return trial_frame(
+        label, trajectory, replicate, TIMES, ex, ey, eheading, True if usable is None else usable
     )
 
 
 def _outcome(frames):
-    swept = pd.concat(frames, ignore_index=True)
-    swept.attrs.update(trials=swept.groupby(["label", "replicate"]).ngroups, computed=1, cached=0)
-    flights = {name: SimpleNamespace(trajectory=_Still()) for name in ("profile1", "profile4")}
-    return ch.Outcome(swept, flights)
+    flights = {name: SimpleNamespace(trajectory=StillStart()) for name in ("profile1", "profile4")}
+    return ch.Outcome(swept(frames), flights)
 
 
 def test_settings_label_and_change_what_they_name():
