@@ -568,7 +568,6 @@ def glue_values(outcome: Outcome, results: dict, duration=None) -> dict:
     exact = select_rows(outcome.per_trial, label="P4 exact snapshot 2D")
     values = {
         "ch06_trials": trials,
-        "ch06_improved_trials": results["improved_trials"],
         "ch06_sigma_uncertainty_pct": sigma_uncertainty_percent(trials),
         "ch06_p4_wrong_exact": wt["p4_exact_2d"] + wt["p4_exact_3d"],
         "ch06_p4_trials_exact": 2 * trials,
