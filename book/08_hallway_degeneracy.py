@@ -170,15 +170,16 @@ glue_numbers(**{f"draws_{key}": value for key, value in results["pair_draws"].it
 draws_table
 
 # %% [markdown]
-# Whenever the thesis-exact matcher gets the turn right (on {glue:text}`ch08_draws_thesis_right_turn:.0f`
-# of {glue:text}`ch08_draws_draws:.0f` draws) it gets the shift across the hallway to about its
-# 1 cm bin, and along the hallway it is off by a median {glue:text}`ch08_draws_thesis_along_error_median_cm:.0f` cm,
-# by more than 30 cm on {glue:text}`ch08_draws_thesis_along_error_over_30cm:.0f` draws, in either
-# direction: the flat correlation's highest sample can be anywhere in the ±2 m window. The half
-# turn is a real candidate (the twin peak); the noise let it win on
-# {glue:text}`ch08_draws_thesis_half_turn:.0f` draws of this pair. The improved matcher flags the
-# along-hallway axis on {glue:text}`ch08_draws_improved_flag_x:.0f` draws (in the others its
-# refinement found a trace of information along the hallway and used it) and the cross axis on
+# Whenever the thesis-exact matcher gets the turn right (on
+# {glue:text}`ch08_draws_thesis_right_turn:.0f` of {glue:text}`ch08_draws_draws:.0f` draws) it gets
+# the shift across the hallway to about its 1 cm bin, and along the hallway it is off by a median
+# {glue:text}`ch08_draws_thesis_along_error_median_cm:.0f` cm, by more than 30 cm on
+# {glue:text}`ch08_draws_thesis_along_error_over_30cm:.0f` draws, in either direction: the flat
+# correlation's highest sample can be anywhere in the ±2 m window. The half turn is a real candidate
+# (the twin peak); the noise let it win on {glue:text}`ch08_draws_thesis_half_turn:.0f` draws of
+# this pair. The improved matcher flags the along-hallway axis on
+# {glue:text}`ch08_draws_improved_flag_x:.0f` draws (in the others its refinement found a trace of
+# information along the hallway and used it) and the cross axis on
 # {glue:text}`ch08_draws_improved_flag_y:.0f`, and its rotation search is held to ±30° about the
 # prior, so the half turn is never a candidate.
 #
@@ -208,18 +209,19 @@ ch.score_table(scores)
 # %% [markdown]
 # Read the top panel of {numref}`fig-08-progress` from the left. In the room all three estimates
 # follow the truth. Past the door (grey) the thesis-exact estimates stop following it: their
-# along-hallway correlation is the flat curve of Fig 4.24, and each step's estimate is wherever
-# its noisy maximum falls — most often near zero motion, now and then tens of centimetres to
-# metres away, in either direction (with filter 15, {glue:text}`ch08_walk_thesis_f15_jump_share_hallway:.2f`
-# of the hallway steps jump, {glue:text}`ch08_walk_thesis_f15_backward_jump_share:.2f` of those
-# backwards). The estimates stall — filter 15 gets {glue:text}`ch08_walk_thesis_f15_progress_m:.1f` m
-# of the true {glue:text}`ch08_walk_thesis_f15_true_progress_m:.1f` m — and wander; a run of
-# backward jumps carries them back up the hallway (the red arrow,
-# {glue:text}`ch08_walk_thesis_f15_max_backward_m:.1f` m) while the cart keeps walking forward —
-# the thesis's "backwards movement when a fairly consistent forward motion was used". The lower
-# panel adds the second effect: at times the heading error is 180°, because the thesis-exact
-# matcher, searching every rotation, took the half-turn peak of Fig 4.23; while it is turned
-# round, every step is added to the path backwards.
+# along-hallway correlation is the flat curve of Fig 4.24, and each step's estimate is wherever its
+# noisy maximum falls — most often near zero motion, now and then tens of centimetres to metres
+# away, in either direction (with filter 15,
+# {glue:text}`ch08_walk_thesis_f15_jump_share_hallway:.2f` of the hallway steps jump,
+# {glue:text}`ch08_walk_thesis_f15_backward_jump_share:.2f` of those backwards). The estimates stall
+# — filter 15 gets {glue:text}`ch08_walk_thesis_f15_progress_m:.1f` m of the true
+# {glue:text}`ch08_walk_thesis_f15_true_progress_m:.1f` m — and wander; a run of backward jumps
+# carries them back up the hallway (the red arrow,
+# {glue:text}`ch08_walk_thesis_f15_max_backward_m:.1f` m) while the cart keeps walking forward — the
+# thesis's "backwards movement when a fairly consistent forward motion was used". The lower panel
+# adds the second effect: at times the heading error is 180°, because the thesis-exact matcher,
+# searching every rotation, took the half-turn peak of Fig 4.23; while it is turned round, every
+# step is added to the path backwards.
 #
 # The improved matcher never takes the half turn (its rotation search is bounded by what a cart
 # can turn between two scans), and down the hallway its progress rises at a constant rate: it is
@@ -232,9 +234,9 @@ ch.score_table(scores)
 # %%
 results["improved_flags"] = flags = ch.improved_flags(main["improved"], run, door_time)
 near, far = (flags["flag_along_share_by_distance"][band] for band in ("0-5 m", "beyond 10 m"))
-glue_numbers(flag_near_pct=100 * near, flag_far_pct=100 * far, **{
-    f"flags_{key}": value for key, value in flags.items() if np.isscalar(value)
-})
+across = flags["flag_across_share_hallway"]
+glue_numbers(flag_near_pct=100 * near, flag_far_pct=100 * far, flag_across_pct=100 * across)
+glue_numbers(**{f"flags_{k}": v for k, v in flags.items() if np.isscalar(v)})
 
 # %% tags=["hide-input"] mystnb={"figure": {"caption": "No thesis counterpart: the improved matcher along the walk — its degeneracy flags, 1-σ along and across the hallway, the weight of points on walls across the hallway against its threshold, and the estimated speed.", "name": "fig-08-flags"}}
 ch.plot_flags(run, main["improved"], door_time)
@@ -244,26 +246,26 @@ plt.show()
 ch.flags_table(flags)
 
 # %% [markdown]
-# From the top of {numref}`fig-08-flags`: the flag along the hallway comes on near the door and,
-# a few metres further down, stays on (on {glue:text}`ch08_flag_near_pct:.0f` % of the steps in the
+# From the top of {numref}`fig-08-flags`: the flag along the hallway comes on near the door and, a
+# few metres further down, stays on (on {glue:text}`ch08_flag_near_pct:.0f` % of the steps in the
 # first 5 m, {glue:text}`ch08_flag_far_pct:.0f` % beyond 10 m); the flag across is on for
-# {glue:text}`ch08_flags_flag_across_share_hallway:.0f` of the hallway's steps. The uncertainty
-# along the hallway (red, second panel) grows while the door recedes — the matcher knows its
-# along-hallway number is getting worse — and becomes infinite with the flag; across the hallway
-# its median is {glue:text}`ch08_flags_sigma_across_median_mm:.1f` mm. The third panel is the
-# reason: the weight of points on walls *across* the x axis, which falls below the matcher's
-# threshold. In the last panel, while the flag is on, the estimated speed is constant (σ
+# {glue:text}`ch08_flag_across_pct:.0f` % of the hallway's steps. The uncertainty along the hallway
+# (red, second panel) grows while the door recedes — the matcher knows its along-hallway number is
+# getting worse — and becomes infinite with the flag; across the hallway its median is
+# {glue:text}`ch08_flags_sigma_across_median_mm:.1f` mm. The third panel is the reason: the weight
+# of points on walls *across* the x axis, which falls below the matcher's threshold. In the last
+# panel, while the flag is on, the estimated speed is constant (σ
 # {glue:text}`ch08_flags_held_speed_spread_mps:.2f` m/s): each flagged match keeps the prior along
-# the hallway, the prior is the odometry's constant-velocity prediction, and so the velocity of
-# the last steps measured before the flag is carried on. Those steps were measured on the last,
-# weakest evidence (their σ is the largest of the walk), so the carried speed,
+# the hallway, the prior is the odometry's constant-velocity prediction, and so the velocity of the
+# last steps measured before the flag is carried on. Those steps were measured on the last, weakest
+# evidence (their σ is the largest of the walk), so the carried speed,
 # {glue:text}`ch08_flags_held_speed_median_mps:.2f` m/s against the true 1 m/s, is off, and the
-# error grows with it for as long as the hallway lasts (to {glue:text}`ch08_flags_final_position_m:.1f` m
-# at the end). The {glue:text}`ch08_flags_unusable:.0f` matches listed as unusable got the
-# prediction as well; their reasons are in the results. Had the cart slowed down in the hallway
-# the estimate would not have noticed either: the flag and the infinite σ are what a filter
-# fusing another sensor (a wheel odometer, an INS) needs in order to take the along-track
-# position from it instead.
+# error grows with it for as long as the hallway lasts (to
+# {glue:text}`ch08_flags_final_position_m:.1f` m at the end). The
+# {glue:text}`ch08_flags_unusable:.0f` matches listed as unusable got the prediction as well; their
+# reasons are in the results. Had the cart slowed down in the hallway the estimate would not have
+# noticed either: the flag and the infinite σ are what a filter fusing another sensor (a wheel
+# odometer, an INS) needs in order to take the along-track position from it instead.
 #
 # ## Errors along the run
 
@@ -274,7 +276,7 @@ plt.show()
 # %% [markdown]
 # The thesis-exact position errors grow at about the walking speed once the estimates stall, and
 # their heading error sits at 180° for part of the hallway; the improved matcher's heading error
-# at the end of the walk is {glue:text}`ch08_flags_final_heading_deg:.2f}`°, and its position
+# at the end of the walk is {glue:text}`ch08_flags_final_heading_deg:.2f`°, and its position
 # error grows only with the difference between the carried speed and the true one.
 #
 # ## Filter settings compared (Fig 4.26)
@@ -311,22 +313,23 @@ plt.show()
 filter_table
 
 # %% [markdown]
-# At every filter setting the thesis-exact estimates stall a few metres down the hallway and
-# wander; the estimated paths of {numref}`fig-08-filter-paths` (red) bunch up near the door, and
-# some run back up the hallway or out of it. What the filter changes is how often the
-# along-hallway estimate jumps and how far it goes back: ranked by the share of jumps, from
-# fewest to most, the settings are {glue:text}`ch08_ranking_jumps`; by RMS position error
-# {glue:text}`ch08_ranking_rms`. Filter {glue:text}`ch08_worst_filter:.0f` jumps most often and
-# filter {glue:text}`ch08_farthest_filter:.0f` goes back farthest. The thesis found 10 and 15
-# best and the low settings worst; compare the rankings with that, and the differences between
-# settings with their spread over walks (σ in the table): none of the settings gets far down the
-# hallway. The improved matcher's paths run straight down the hallway and end short of or past
-# the truth's end by the error of the speed it carried ({glue:text}`ch08_held_speeds` m/s, one
-# per walk; truth 1.0). A path that runs diagonally, through a wall, is one that entered the
-# hallway with a heading error of a degree or two picked up in the turn at the door (final
-# heading errors {glue:text}`ch08_final_headings`°): the walls fix the rotation from scan to scan,
-# not the absolute heading, and with the motion along the hallway extrapolated in the wrong
-# direction the path leaves it.
+# At every filter setting the thesis-exact estimates stall a few metres down the hallway and wander;
+# the estimated paths of {numref}`fig-08-filter-paths` (red) bunch up near the door, and some run
+# back up the hallway or out of it. What the filter changes is how often the along-hallway estimate
+# jumps and how far it goes back: ranked by the share of jumps, from fewest to most, the settings
+# are {glue:text}`ch08_ranking_jumps`; by RMS position error {glue:text}`ch08_ranking_rms`. Filter
+# {glue:text}`ch08_worst_filter:.0f` jumps most often and filter
+# {glue:text}`ch08_farthest_filter:.0f` goes back farthest. The thesis found 10 and 15 best and the
+# low settings worst; with the two settings that jump least taken as the best, the thesis's pair is
+# {glue:text}`ch08_filters_status` here, and the differences between the settings are to be read
+# against their spread over walks (σ in the table; none with a single walk). None of the settings
+# gets far down the hallway. The improved matcher's paths run straight down the hallway and end
+# short of or past the truth's end by the error of the speed it carried
+# ({glue:text}`ch08_held_speeds` m/s, one per walk; truth 1.0). A path that runs diagonally, through
+# a wall, is one that entered the hallway with a heading error of a degree or two picked up in the
+# turn at the door (final heading errors {glue:text}`ch08_final_headings`°): the walls fix the
+# rotation from scan to scan, not the absolute heading, and with the motion along the hallway
+# extrapolated in the wrong direction the path leaves it.
 #
 # ### The same walk with a steady heading
 #
@@ -367,17 +370,18 @@ ch.plain_table(plain)
 
 # %% [markdown]
 # The end walls do not rescue the thesis-exact matcher (filter 15 gets
-# {glue:text}`ch08_plain_thesis_f15_progress_m:.1f` m of {glue:text}`ch08_plain_thesis_f15_true_progress_m:.1f` m):
-# a handful of points tens of metres away make a small bump in the along-hallway histogram that
-# the hundreds of points on the long walls bury, and with the steady heading of this walk the
-# estimates stall at zero motion; down the exact middle of a hallway the half-turn peak is as
-# tall as the true one, and the heading spends {glue:text}`ch08_plain_thesis_f15_flipped_share_hallway:.2f`
-# of the walk turned round. The improved matcher does see the end walls: where enough of their
-# points are across the axis it measures the motion, where not (on
-# {glue:text}`ch08_plain_improved_flag_along_share_hallway:.2f` of the steps) it flags and
-# extrapolates; with a steady walk the extrapolated speed
+# {glue:text}`ch08_plain_thesis_f15_progress_m:.1f` m of
+# {glue:text}`ch08_plain_thesis_f15_true_progress_m:.1f` m): a handful of points tens of metres away
+# make a small bump in the along-hallway histogram that the hundreds of points on the long walls
+# bury, and with the steady heading of this walk the estimates stall at zero motion; down the exact
+# middle of a hallway the half-turn peak is as tall as the true one, and the heading spends
+# {glue:text}`ch08_plain_thesis_f15_flipped_share_hallway:.2f` of the walk turned round. The
+# improved matcher does see the end walls: where enough of their points are across the axis it
+# measures the motion, where not (on {glue:text}`ch08_plain_improved_flag_along_share_hallway:.2f`
+# of the steps) it flags and extrapolates; with a steady walk the extrapolated speed
 # ({glue:text}`ch08_plain_improved_held_speed_median_mps:.2f` m/s) is close, and the error after
-# {glue:text}`ch08_plain_improved_true_progress_m:.0f` m is {glue:text}`ch08_plain_improved_final_position_m:.2f} m`.
+# {glue:text}`ch08_plain_improved_true_progress_m:.0f` m is
+# {glue:text}`ch08_plain_improved_final_position_m:.2f` m.
 #
 # ## Thesis vs ours
 
@@ -386,6 +390,7 @@ ch.comparison_table(results, TRIALS, FILTERS)
 
 # %% tags=["remove-input"]
 results["reproduction"] = ch.reproduction_rows(results, walk.path_length, TRIALS, FILTERS)
+glue_numbers(filters_status=results["reproduction"][4]["status"])  # best filters (Fig 4.26)
 results["runtime_s"] = time.perf_counter() - started
 write_results(RESULTS_DIR, "08_hallway_degeneracy", results)
 

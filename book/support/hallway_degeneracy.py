@@ -654,7 +654,8 @@ def plot_flags(run, od, hallway_from: float):
     axes[1].set_ylabel("1-σ (mm)")
     axes[1].legend(loc="upper left", fontsize=8, ncols=2)
     axes[2].plot(step_t, support, ".", color="tab:red", markersize=3)
-    axes[2].axhline(HistogramMatcher().config.min_axis_support, color="k", linestyle=":", label="threshold")
+    threshold = HistogramMatcher().config.min_axis_support
+    axes[2].axhline(threshold, color="k", linestyle=":", label="threshold")
     axes[2].set_ylabel("weight of points on\nwalls across x")
     axes[2].set_yscale("symlog", linthresh=1.0)
     axes[2].set_ylim(0, None)
