@@ -390,9 +390,9 @@ ch.comparison_table(results, TRIALS, FILTERS)
 
 # %% tags=["remove-input"]
 results["reproduction"] = ch.reproduction_rows(results, walk.path_length, TRIALS, FILTERS)
-glue_numbers(filters_status=results["reproduction"][4]["status"])  # best filters (Fig 4.26)
 results["runtime_s"] = time.perf_counter() - started
 write_results(RESULTS_DIR, "08_hallway_degeneracy", results)
+glue_numbers(filters_status=results["reproduction"][4]["status"])  # best filters (Fig 4.26)
 
 # %% [markdown]
 # ## Recap
