@@ -49,7 +49,6 @@
 #   package's default odometry (prediction, keyframes, in-scan motion compensation).
 # * **A hallway with its ends in view**: the plain `hallway` scene (100 m × 2.5 m) with the
 #   built-in `hallway-walk`, where both end walls stay within range.
-
 #
 # The simulation, the scores of a run and the figures are in `book/support/hallway_degeneracy.py`
 # (imported as `ch`); the cells below state each experiment and show its result.
