@@ -243,8 +243,8 @@ for name in LOGS:
 # right of the dashed line (errors under 0.1 mm are drawn at 0.1 mm, spans under 1 ms at 1 ms),
 # and read the mean per span class in the table. Where the long relations are scored, they
 # dominate the mean: here the relations over 10 s carry
-# {glue:text}`ch10_intel_long_error_pct:.0f` % (Intel) and
-# {glue:text}`ch10_aces_long_error_pct:.0f` % (ACES) of the default matcher's summed
+# {glue:text}`ch10_intel_long_error_pct:.1f` % (Intel) and
+# {glue:text}`ch10_aces_long_error_pct:.1f` % (ACES) of the default matcher's summed
 # translational error. The full relation metric of a pure odometry is mostly its drift over the
 # longest loops. A method that reaches Kümmerle's "scan matching" row on all relations must keep
 # its drift over those loops to decimetres; the data README does not say how that matcher was
@@ -505,10 +505,12 @@ ch.sensitivity_table(results["loop_sensitivity"])
 # defaults on one log or both (more candidates, for one): the defaults were not tuned to these
 # two logs, and they are not the best for them. Two bounds matter more, and for a reason: the
 # search radius and the turn bound must grow at least as fast as the odometry's own drift, or
-# the loops that would correct it are never tried. The default matcher's heading drifts by up to
-# {glue:text}`ch10_intel_histogram_drift_deg:.0f`° on Intel, along a path of
-# {glue:text}`ch10_intel_path_m:.0f` m in the full log: a turn growth of 0.15° per metre is below
-# a drift like that, and in the full run both logs then keep metres of error. A radius growth of
+# the loops that would correct it are never tried. Intel's whole path is
+# {glue:text}`ch10_intel_path_m:.0f` m (its wheel odometry's length), and over it the odometry's
+# heading drifts by tens of degrees in the full run (up to
+# {glue:text}`ch10_intel_histogram_drift_deg:.0f`° for the default matcher in this run): a turn
+# growth of 0.15° per metre is below a drift like that, and in the full run both logs then keep
+# metres of error. A radius growth of
 # 0.1 leaves ACES's largest loop out of reach. A log whose odometry drifts faster needs wider
 # bounds. Wider bounds have a price, because the five candidates are the nearest descriptors
 # among all the nodes inside the bounds, and a range histogram is a weak signature once there
