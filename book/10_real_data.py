@@ -578,12 +578,19 @@ glue("ch10_tp_which", "the whole" if tp["whole_log"] else "a prefix of the", dis
 results["rates"] = ch.rate_records(data, rate_runs)
 ch.rate_table(results["rates"])
 
+# %% tags=["remove-cell"]
+used = {k: v["used_relations"]["translation_mean_m"] for k, v in results["rates"].items()}
+best = min(used, key=used.get)
+glue("ch10_best_rate", "every scan" if best == "all" else f"{best} Hz", display=False)
+glue("ch10_best_rate_cm", 100 * used[best], display=False)
+
 # %% [markdown]
 # Fewer scans means longer steps to match and fewer relations whose both scans are used; the
 # interpolated poses pay for the robot's turns between used scans. The thesis found 10 Hz best
 # on its cart run (and 1 or 5 Hz better in some simulated flights, the thesis's Fig 4.3):
-# compare the rows on the relations between used scans. The reproduction table at the end says
-# whether every scan scored best here.
+# compare the rows on the relations between used scans. Here {glue:text}`ch10_best_rate` scored
+# best on them ({glue:text}`ch10_best_rate_cm:.1f` cm on average), and the reproduction table of
+# the front page records that against the thesis's "10 Hz best".
 #
 # ## Against the thesis: "about 40 cm after 1 minute"
 #
