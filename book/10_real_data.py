@@ -617,7 +617,7 @@ goal_table
 
 # %% tags=["remove-cell"]
 results["reproduction"] = ch.reproduction(results)
-write_results(RESULTS_DIR, "10_real_data", results)
+_ = write_results(RESULTS_DIR, "10_real_data", results)  # no path in the output
 
 # %% [markdown]
 # ## Recap
