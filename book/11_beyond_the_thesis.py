@@ -158,8 +158,8 @@ variants
 
 # %%
 data, skipped = ch.load_logs()
-for name, reason in skipped.items():
-    print(f"{ch.LOGS[name]}: skipped ({reason})")
+for name in skipped:
+    print(f"{ch.LOGS[name]}: skipped, not found (set LADAR_DATA)")
 
 # %% [markdown]
 # All of it runs on one pool of two worker processes, forked from this one once the logs are

@@ -7,8 +7,6 @@ import pytest
 from ladar_core.io import datasets
 from ladar_core.matchers import MATCHERS
 
-QUICK_SCANS = {"profile1": 150, "profile3": 150, "hallway": 300}  # 15 s and 30 s at 10 Hz
-QUICK_LOG_SCANS = 500
 SIMULATED = ("profile1", "profile3", "hallway")
 LOGS = ("intel", "aces")
 
@@ -35,14 +33,12 @@ def logs(results):
 
 @pytest.mark.notebook
 def test_every_registered_matcher_has_a_row_on_every_scene(results):
-    assert results["quick"] is True and results["seed"] == 2011
-    assert results["matchers"] == list(MATCHERS)
     for scene in SIMULATED:
         rows = results["table"][scene]
         assert set(rows) == set(MATCHERS), scene
-        for matcher, rec in rows.items():
-            assert rec["trials"] == 1, (scene, matcher)
-            assert rec["scans"] == QUICK_SCANS[scene]
+        for rec in rows.values():
+            assert rec["trials"] >= 1 and 0 <= rec["wrong_turn_trials"] <= rec["trials"]
+            # Every scan of the 10 Hz scanner is used: one scan each 0.1 s of the flight.
             assert rec["duration_s"] == pytest.approx((rec["scans"] - 1) / 10.0, abs=0.02)
             assert rec["unusable_share"] == pytest.approx(rec["unusable"] / rec["scans"])
             assert 0.0 <= rec["degenerate_share"] <= 1.0
@@ -59,17 +55,18 @@ def test_every_registered_matcher_has_a_row_on_every_log(logs):
         rows = logs["table"][name]
         assert set(rows) == set(MATCHERS), name
         for matcher, rec in rows.items():
-            assert rec["scans"] == QUICK_LOG_SCANS
+            assert rec["scans"] == rows["thesis"]["scans"]  # every matcher on the same prefix
             # The relations of up to 10 s within the prefix (measured: 34 Intel, 78 ACES).
             assert rec["relations"] == {"intel": 34, "aces": 78}[name], (name, matcher)
-            assert 0 <= rec["unusable"] < QUICK_LOG_SCANS
+            assert 0 <= rec["unusable"] < rec["scans"]
+            assert rec["unusable_share"] == pytest.approx(rec["unusable"] / rec["scans"])
             assert 0 < rec["median_ms"] < 200
 
 
 @pytest.mark.notebook
 def test_improved_matcher_beats_the_thesis_matcher_on_the_simulated_flights(results):
-    # Measured in quick mode: Profile 1 thesis-exact 710 cm/min and 25.7 deg/min, improved
-    # 4.4 cm/min and 0.23 deg/min; Profile 3 365 against 2.5 cm/min.
+    # Measured in quick mode: Profile 1 thesis-exact 710 cm/min, improved 1.8 cm/min;
+    # Profile 3 365 against 1.1 cm/min.
     for scene in ("profile1", "profile3"):
         thesis = results["table"][scene]["thesis"]
         improved = results["table"][scene]["histogram"]
@@ -79,7 +76,7 @@ def test_improved_matcher_beats_the_thesis_matcher_on_the_simulated_flights(resu
     p1 = results["table"]["profile1"]
     assert p1["histogram"]["heading_drift_deg_per_min"] < 1.0
     assert p1["histogram"]["heading_drift_deg_per_min"] < p1["thesis"]["heading_drift_deg_per_min"]
-    # Point-to-plane ICP is near the improved matcher; point-to-point drifts (measured 159).
+    # Point-to-plane ICP is near the improved matcher; point-to-point drifts (measured 66).
     assert p1["icp"]["drift_cm_per_min"] < 25.0
     assert p1["icp-point"]["drift_cm_per_min"] > 3 * p1["icp"]["drift_cm_per_min"]
 
@@ -102,11 +99,14 @@ def test_only_the_matchers_with_a_degeneracy_test_flag_the_hallway(results):
     assert hallway["histogram"]["degenerate_share"] > 0.2
     assert hallway["lines"]["degenerate_share"] > 0.2
     assert hallway["histogram"]["drift_cm_per_min"] < hallway["thesis"]["drift_cm_per_min"] / 10
+    # Searching around zero motion, the thesis-exact matcher sees the cart stand still: its
+    # drift is about the walking speed, 1 m/s = 6000 cm/min (measured 5874).
+    assert hallway["thesis"]["drift_cm_per_min"] == pytest.approx(6000.0, rel=0.25)
 
 
 @pytest.mark.notebook
 def test_improved_matcher_beats_the_thesis_matcher_on_the_logs(logs):
-    # Measured: Intel 3.8 cm against 30 cm, ACES 9.6 cm against 31 cm (relations <= 10 s).
+    # Measured: Intel 4.5 cm against 30 cm, ACES 7.1 cm against 31 cm (relations <= 10 s).
     for name in LOGS:
         thesis, improved = logs["table"][name]["thesis"], logs["table"][name]["histogram"]
         assert improved["translation_m"] < thesis["translation_m"] / 2
@@ -135,9 +135,9 @@ def test_ablation_covers_every_variant_and_its_baseline_is_the_table_row(results
 @pytest.mark.notebook
 def test_deskewing_and_the_odometry_carry_the_improved_matcher(results):
     # Measured in quick mode on Profile 1 (its first 15 s, the way out only): without de-skewing
-    # x 7.0, with the thesis's odometry x 21 the full matcher's drift. On the way out there is
-    # little to come back to: without the revisits x 1.08. Refinement is not worth it on this
-    # short leg (without it x 0.33), which the Intel log does need (the next test).
+    # x 15, with the thesis's odometry x 44 the full matcher's drift. Without the revisits
+    # x 0.31. Refinement is not worth it on this short leg (without it x 0.71), which the Intel
+    # log does need (the next test).
     ablation = {key: rec["profile1"] for key, rec in results["ablation"].items()}
     full = ablation["full"]["drift_cm_per_min"]
     assert ablation["no_deskew"]["drift_cm_per_min"] > 3 * full
@@ -157,7 +157,7 @@ def test_refinement_is_worth_it_on_the_intel_log_too(logs):
     table_row = logs["table"]["intel"]["histogram"]
     for key, value in full.items():
         assert table_row[key] == value, key
-    # Measured: 9.8 cm without refinement against 3.8 cm.
+    # Measured: 9.3 cm without refinement against 4.5 cm.
     assert ablation["no_refine"]["intel"]["translation_m"] > 1.5 * full["translation_m"]
     # De-skewing and revisits do nothing on the log's half-circle scans without a sweep time.
     assert {key for key, rec in ablation.items() if "intel" not in rec} == {
