@@ -174,6 +174,7 @@ for name in skipped:
 builtin_profile("profile1")  # replays the four profiles once (5 s); forked workers inherit them
 started = time.perf_counter()
 with concurrent.futures.ProcessPoolExecutor(WORKERS) as pool:
+    pool.submit(int).result()  # the workers are forked now, before the sweeps' threads exist
     jobs = ch.log_jobs(data, matchers, log_scans, ablation_log_scans)
     log_runs = dict(zip(jobs, run_jobs(ch.log_run, jobs.values(), executor=pool), strict=True))
     real_s = time.perf_counter() - started
@@ -181,6 +182,12 @@ with concurrent.futures.ProcessPoolExecutor(WORKERS) as pool:
     groups = [(table_trials + snapshot_trials, seeds), (hallway_trials, hallway_seeds)]
     runs = sweeps(groups, **common)
     ablation_runs = sweep(ablation_trials, trials_per_setting=ablation_seeds, **common)
+
+# %% [markdown]
+# The simulated trials come back as one frame of scans per sweep; the drift of every setting is
+# taken from them, and the runs on the logs are sorted into the table's and the ablation's.
+
+# %%
 drift = ch.drift_by_label(runs, ablation_runs)
 real = {name: {m: log_runs[name, m] for m in matchers} for name in data}
 ablation_real = ch.ablation_log_runs(log_runs, real)
