@@ -40,7 +40,6 @@ STATIONARY_SCANS = 100
 RESULTS_DIR = "../build/full/results"
 
 # %% tags=["hide-input"]
-# ruff: noqa: E501 (the figure captions in the cell metadata)
 import math
 
 import matplotlib.pyplot as plt

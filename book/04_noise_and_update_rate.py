@@ -59,7 +59,6 @@ CACHE_DIR = None
 RESULTS_DIR = "../build/full/results"
 
 # %% tags=["hide-input"]
-# ruff: noqa: E501 (the figure captions in the cell metadata)
 from concurrent.futures import ProcessPoolExecutor
 
 import matplotlib.pyplot as plt

@@ -63,7 +63,6 @@ WORKERS = 2  # the walks run side by side, one per process
 RESULTS_DIR = "../build/full/results"
 
 # %% tags=["hide-input"]
-# ruff: noqa: E501 (a figure cell's header carries its caption on one line)
 import time
 
 import matplotlib.pyplot as plt

@@ -103,7 +103,7 @@ if unanswered:
     display(Markdown("**Targets no chapter has answered yet:** " + ", ".join(unanswered) + "."))
 if unknown:
     display(Markdown("**Rows whose ref is not among the targets:** " + ", ".join(unknown) + "."))
-write_results(
+_ = write_results(
     RESULTS_DIR,
     "index",
     {

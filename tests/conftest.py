@@ -23,6 +23,22 @@ def _radish(name: str) -> Path:
 
 
 @pytest.fixture(scope="session")
+def ant():
+    """The built-in ANT-like room (read-only, so one for the session)."""
+    from ladar_core.sim.scene import builtin_scene
+
+    return builtin_scene("ant")
+
+
+@pytest.fixture(scope="session")
+def ld_oem():
+    """The thesis's scanner model, the LD-OEM 1000."""
+    from ladar_core.sim.sensors import get_sensor
+
+    return get_sensor("ld-oem-1000")
+
+
+@pytest.fixture(scope="session")
 def intel_log_path() -> Path:
     return _radish("intel.clf.bz2")
 

@@ -1,5 +1,6 @@
 """One setting's rows, final errors in cm and degrees, and their table
-(ladar_core.evaluation.trial_statistics), and the mean ± σ text (results.format_mean_sd)."""
+(ladar_core.evaluation.trial_statistics), a sweep's outcome by setting, pair-match error
+summaries and relation stamps (metrics), and the mean ± σ text (results.format_mean_sd)."""
 
 from __future__ import annotations
 
@@ -9,8 +10,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from ladar_core.evaluation.metrics import pair_error_summary, relation_indices
 from ladar_core.evaluation.results import format_mean_sd
 from ladar_core.evaluation.trial_statistics import (
+    SweepOutcome,
     final_errors,
     final_summary,
     select_rows,
@@ -101,3 +104,56 @@ def test_summary_table_labels_columns_with_units_and_counts_without_decimals():
 )
 def test_format_mean_sd(args, kwargs, text):
     assert format_mean_sd(*args, **kwargs) == text
+
+
+def _swept() -> pd.DataFrame:
+    """:func:`_frame` as a sweep's frame of one trajectory started at the origin, facing east
+    (so that the navigation frame is the frame itself), with the counts a sweep records."""
+    frame = _frame()
+    frame["trajectory"] = "t"
+    for c in ("x", "y"):
+        frame[f"{c}_true"] = 0.0
+        frame[f"{c}_est"] = frame[f"e{c}"]
+    frame["heading_true"] = 0.0
+    frame["heading_est"] = frame["eheading"]
+    frame.attrs.update(trials=6, computed=4, cached=2)
+    return frame
+
+
+def test_a_sweep_outcome_gives_each_setting_its_bands_summary_and_wrong_turns():
+    outcome = SweepOutcome(_swept(), {"t": (0.0, 0.0, 0.0)}, by="label", threshold_deg=45.0)
+    per_trial, over = final_errors(_frame(), by="label")
+    expected = final_summary(over, per_trial, label="a")
+    summary = outcome.summary(label="a")
+    assert summary.pop("wrong_turns") == 0
+    assert summary == pytest.approx(expected)
+    band = outcome.band(label="b")
+    assert band["time"].tolist() == [0.0, 60.0, 120.0]
+    assert band["ex_mean"].tolist() == pytest.approx([0.0, 0.5, 1.0])
+    assert outcome.sweep_record(1.5) == {"trials": 6, "computed": 4, "cached": 2, "seconds": 1.5}
+
+
+def test_pair_error_summary_counts_only_usable_matches():
+    truths = np.zeros((4, 3))
+    estimates = np.array(
+        [[0.03, 0.04, 0.0], [0.0, 0.0, math.radians(2.0)], [9.0, 9.0, 3.0], [0.0, 0.1, 0.0]]
+    )
+    s = pair_error_summary(estimates, truths, [True, True, False, True])
+    assert s["unusable"] == 1
+    assert s["translation_max_cm"] == pytest.approx(10.0)
+    assert s["translation_median_cm"] == pytest.approx(5.0)
+    assert s["rotation_median_deg"] == pytest.approx(0.0)
+    assert s["rotation_p95_deg"] == pytest.approx(np.percentile([0, 2, 0], 95))
+    none = pair_error_summary(estimates, truths, [False] * 4)
+    assert none["unusable"] == 4 and math.isnan(none["translation_median_cm"])
+    with pytest.raises(ValueError, match="as many"):
+        pair_error_summary(estimates, truths, [True])
+
+
+def test_relation_indices_find_stamps_to_the_microsecond():
+    class Relations:
+        t1 = np.array([1.0000004, 2.0, 7.0])
+        t2 = np.array([2.0, 3.0000001, 1.0])
+
+    i1, i2 = relation_indices([1.0, 2.0, 3.0, 3.0], Relations())
+    assert i1.tolist() == [0, 1, -1] and i2.tolist() == [1, 2, 0]

@@ -9,19 +9,7 @@ import numpy as np
 import pytest
 
 from ladar_core.frames import compose, relative
-from ladar_core.sim.scene import builtin_scene
-from ladar_core.sim.sensors import get_sensor
 from support import histogram_method as ch
-
-
-@pytest.fixture(scope="module")
-def ant():
-    return builtin_scene("ant")
-
-
-@pytest.fixture(scope="module")
-def ld_oem():
-    return get_sensor("ld-oem-1000")
 
 
 def _result(x_m, y_m, psi_deg, usable=True):

@@ -10,20 +10,9 @@ import pytest
 
 from ladar_core.frames import compose, relative
 from ladar_core.prep.lines import extract_lines
-from ladar_core.sim.scene import Scene2D, builtin_scene
-from ladar_core.sim.sensors import get_sensor
+from ladar_core.sim.scene import Scene2D
 from ladar_core.sim.simulate import simulate_scan
 from support import line_extraction as ch
-
-
-@pytest.fixture(scope="module")
-def ant():
-    return builtin_scene("ant")
-
-
-@pytest.fixture(scope="module")
-def ld_oem():
-    return get_sensor("ld-oem-1000")
 
 
 @pytest.fixture(scope="module")

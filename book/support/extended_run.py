@@ -17,13 +17,9 @@ import pandas as pd
 
 from ladar_core.evaluation.experiments import (
     Trial,
-    final_errors,
-    heading_failures,
-    in_navigation_frame,
-    summarize,
 )
 from ladar_core.evaluation.results import reproduction_row
-from ladar_core.evaluation.trial_statistics import final_summary, select_rows
+from ladar_core.evaluation.trial_statistics import SweepOutcome, select_rows
 from ladar_core.plotting import plot_error_bands, plot_scene
 from ladar_core.sim.scene import builtin_scene
 from ladar_core.sim.trajectory import concatenate
@@ -166,8 +162,7 @@ class Flight:
                 ax.axvspan(start - TRANSIT_S, start, color="tab:purple", alpha=0.07, zorder=0)
 
 
-@dataclasses.dataclass
-class Outcome:
+class Outcome(SweepOutcome):
     """A sweep's errors in the navigation frame and their statistics, by setting key.
 
     Parameters
@@ -177,28 +172,18 @@ class Outcome:
     flight : Flight
     """
 
-    swept: pd.DataFrame
-    flight: Flight
-
-    def __post_init__(self):
-        trajectory = self.flight.trajectory
+    def __init__(self, swept: pd.DataFrame, flight: Flight):
+        self.flight = flight
+        trajectory = flight.trajectory
         start = {"+".join(PARTS): trajectory.to_2d().interpolate(trajectory.start)}
-        self.frame = in_navigation_frame(self.swept, start)
-        self.bands = summarize(self.frame, by="label")
-        self.per_trial, self.over_trials = final_errors(self.frame, by="label")
-        self.turns = heading_failures(self.frame, by="label", threshold_deg=45.0)
-
-    def sweep_record(self, seconds: float) -> dict:
-        """The sweep's counts of trials (all, computed, from the cache) and its wall time."""
-        counts = {k: self.swept.attrs[k] for k in ("trials", "computed", "cached")}
-        return {**counts, "seconds": seconds}
+        super().__init__(swept, start, by="label", threshold_deg=45.0)
 
     def growth(self, key: str) -> dict:
         """Final errors over the trials of a setting and their growth per minute (cm, deg)."""
-        summary = final_summary(self.over_trials, self.per_trial, label=key)
+        summary = self.summary(label=key)
         stats = {name: summary[name] for name in GROWTH_KEYS}
         stats["trials"] = int(stats["trials"])
-        stats["wrong_turns"] = int(select_rows(self.turns, label=key)["failed"].sum())
+        stats["wrong_turns"] = summary["wrong_turns"]
         return stats
 
     def wrong_turns(self) -> dict:

@@ -15,6 +15,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from ladar_core.evaluation.metrics import PAIR_ERROR_LABELS, pair_error_summary
 from ladar_core.evaluation.results import reproduction_row
 from ladar_core.frames import compose, relative, rotation_2d, wrap_angle
 from ladar_core.matchers import HistogramMatcher, ThesisHistogramMatcher
@@ -671,37 +672,21 @@ def random_pairs(scene, sensor, count: int, rng) -> list:
 
 
 def accuracy(matchers: dict, pairs: list) -> dict:
-    """Errors of every matcher over ``pairs``: per results key, the median, 95th percentile and
-    largest translation error (cm), the median and 95th percentile |heading error| (degrees),
-    over the usable matches, and the count of unusable ones; ``pairs``, their number."""
+    """Errors of every matcher over ``pairs`` (:func:`~ladar_core.evaluation.metrics.pair_error_summary`
+    per results key); ``pairs``, their number."""
     record = {"pairs": len(pairs)}
+    truths = [t for _, _, t in pairs]
     for key, m in matchers.items():
-        outcomes = [(m.match(a, b), t) for a, b, t in pairs]
-        errs = np.array([_pose_errors(r.pose, t) for r, t in outcomes if r.usable])
-        trans, rot = np.hypot(errs[:, 0], errs[:, 1]), np.abs(errs[:, 2])
-        record[key] = {
-            "translation_median_cm": np.median(trans),
-            "translation_p95_cm": np.percentile(trans, 95),
-            "translation_max_cm": trans.max(),
-            "rotation_median_deg": np.median(rot),
-            "rotation_p95_deg": np.percentile(rot, 95),
-            "unusable": sum(not r.usable for r, _ in outcomes),
-        }
+        results = [m.match(a, b) for a, b, _ in pairs]
+        poses = [r.pose if r.usable else t for r, t in zip(results, truths, strict=True)]
+        record[key] = pair_error_summary(poses, truths, [r.usable for r in results])
     return record
 
 
 def accuracy_table(record: dict) -> pd.DataFrame:
     """:func:`accuracy`'s record as a table, one row per matcher."""
     table = pd.DataFrame({LABELS[k]: v for k, v in record.items() if k != "pairs"}).T
-    table.columns = [
-        "translation median (cm)",
-        "translation p95 (cm)",
-        "translation max (cm)",
-        "rotation median (deg)",
-        "rotation p95 (deg)",
-        "unusable",
-    ]
-    return table
+    return table.rename(columns=PAIR_ERROR_LABELS)
 
 
 def time_matchers(matchers: dict, pairs: list, repeats: int) -> tuple[dict, dict]:

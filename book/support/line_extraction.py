@@ -15,6 +15,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from ladar_core.evaluation.metrics import PAIR_ERROR_LABELS, pair_error_summary
 from ladar_core.evaluation.results import reproduction_row
 from ladar_core.frames import compose, relative, wrap_angle
 from ladar_core.prep.hough import hough_votes
@@ -541,26 +542,17 @@ def accuracy(matchers: dict, pairs: list) -> dict:
     """
     record = {"pairs": len(pairs)}
     for key, matcher in matchers.items():
-        seconds, errs, unusable = [], [], 0
+        seconds, results = [], []
         matcher.match(*pairs[-1][:2])  # warm up
-        for a, b, truth in pairs:
+        for a, b, _ in pairs:
             matcher.clear_cache()
             started = time.process_time()
-            r = matcher.match(a, b)
+            results.append(matcher.match(a, b))
             seconds.append(time.process_time() - started)
-            if not r.usable:
-                unusable += 1
-                continue
-            e = r.pose - truth
-            errs.append((100 * math.hypot(e[0], e[1]), abs(math.degrees(wrap_angle(e[2])))))
-        errs = np.array(errs)
+        truths = [t for _, _, t in pairs]
+        poses = [r.pose if r.usable else t for r, t in zip(results, truths, strict=True)]
         record[key] = {
-            "translation_median_cm": np.median(errs[:, 0]),
-            "translation_p95_cm": np.percentile(errs[:, 0], 95),
-            "translation_max_cm": errs[:, 0].max(),
-            "rotation_median_deg": np.median(errs[:, 1]),
-            "rotation_p95_deg": np.percentile(errs[:, 1], 95),
-            "unusable": unusable,
+            **pair_error_summary(poses, truths, [r.usable for r in results]),
             "ms_per_pair": 1e3 * float(np.median(seconds)),
         }
     icp_ms = record["icp"]["ms_per_pair"]
@@ -572,17 +564,9 @@ def accuracy(matchers: dict, pairs: list) -> dict:
 def accuracy_table(record: dict, labels: dict) -> pd.DataFrame:
     """:func:`accuracy`'s record as a table, rows named by ``labels`` (results key to name)."""
     table = pd.DataFrame({labels[k]: record[k] for k in labels}).T
-    table.columns = [
-        "translation median (cm)",
-        "translation p95 (cm)",
-        "translation max (cm)",
-        "rotation median (deg)",
-        "rotation p95 (deg)",
-        "unusable",
-        "ms per pair",
-        "time / ICP",
-    ]
-    return table
+    return table.rename(
+        columns={**PAIR_ERROR_LABELS, "ms_per_pair": "ms per pair", "ratio_to_icp": "time / ICP"}
+    )
 
 
 # --- thesis vs ours ----------------------------------------------------------------------------

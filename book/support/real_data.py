@@ -88,7 +88,7 @@ def _log(name: str):
 def relations_among(relations: Relations, times) -> Relations:
     """The relations whose two stamps are both among ``times`` (matched as the metric matches
     them, to the microsecond)."""
-    i1, i2 = metrics._relation_indices(np.asarray(times, dtype=float), relations)
+    i1, i2 = metrics.relation_indices(times, relations)
     keep = (i1 >= 0) & (i2 >= 0)
     return Relations(relations.t1[keep], relations.t2[keep], relations.motion[keep])
 
@@ -96,7 +96,7 @@ def relations_among(relations: Relations, times) -> Relations:
 def motions_between(times, poses, relations: Relations, keep) -> np.ndarray:
     """The motions ``(dx, dy, dtheta)`` of ``poses`` between the two stamps of each relation
     selected by the mask ``keep``, shape (K, 3); every such stamp must be among ``times``."""
-    i1, i2 = metrics._relation_indices(np.asarray(times, dtype=float), relations)
+    i1, i2 = metrics.relation_indices(times, relations)
     a, b = i1[keep], i2[keep]
     if np.any(a < 0) or np.any(b < 0):
         raise ValueError("Expected every selected relation's stamps among the times")

@@ -21,13 +21,13 @@ import pandas as pd
 
 from ladar_core.evaluation.experiments import (
     Trial,
-    final_errors,
-    heading_failures,
-    in_navigation_frame,
-    summarize,
 )
 from ladar_core.evaluation.results import reproduction_row
-from ladar_core.evaluation.trial_statistics import final_summary, select_rows, summary_table
+from ladar_core.evaluation.trial_statistics import (
+    SweepOutcome,
+    select_rows,
+    summary_table,
+)
 from ladar_core.plotting import plot_error_bands
 
 BOUND_DEG = 45.0
@@ -122,8 +122,7 @@ def hallway_window(trajectory) -> tuple[float, float]:
     return (float(inside.min()), float(inside.max()))
 
 
-@dataclasses.dataclass
-class Outcome:
+class Outcome(SweepOutcome):
     """A sweep's errors in the navigation frame and their statistics, by setting label.
 
     Parameters
@@ -134,44 +133,27 @@ class Outcome:
         Trajectory name to its replayed flight (``builtin_profile``), for the start poses.
     """
 
-    swept: pd.DataFrame
-    flights: dict
-
-    def __post_init__(self):
+    def __init__(self, swept: pd.DataFrame, flights: dict):
+        self.flights = flights
         starts = {
             name: f.trajectory.to_2d().interpolate(f.trajectory.start)
-            for name, f in self.flights.items()
+            for name, f in flights.items()
         }
-        self.frame = in_navigation_frame(self.swept, starts)
-        self.bands = summarize(self.frame, by="label")
-        self.per_trial, self.over_trials = final_errors(self.frame, by="label")
-        self.turns = heading_failures(self.frame, by="label", threshold_deg=BOUND_DEG)
-
-    def sweep_record(self, seconds: float) -> dict:
-        """The sweep's counts of trials (all, computed, from the cache) and its wall time."""
-        return {
-            **{k: self.swept.attrs[k] for k in ("trials", "computed", "cached")},
-            "seconds": seconds,
-        }
-
-    def band(self, label: str) -> pd.DataFrame:
-        """The mean and σ over trials along the run of one setting."""
-        return select_rows(self.bands, label=label)
+        super().__init__(swept, starts, by="label", threshold_deg=BOUND_DEG)
 
     def final_stats(self, label: str) -> dict:
         """Final errors over the trials of a setting (cm, degrees) and its wrong turns."""
-        summary = final_summary(self.over_trials, self.per_trial, label=label)
+        summary = self.summary(label=label)
         keys = ("trials", "x_mean_cm", "x_std_cm", "y_mean_cm", "y_std_cm", "position_mean_cm")
-        keys += ("position_worst_cm", "heading_mean_deg", "heading_std_deg")
+        keys += ("position_worst_cm", "heading_mean_deg", "heading_std_deg", "wrong_turns")
         stats = {k: summary[k] for k in keys}
         stats["trials"] = int(stats["trials"])
-        stats["wrong_turns"] = int(select_rows(self.turns, label=label)["failed"].sum())
         return stats
 
     def spread_ratio(self, label_3d: str, label_2d: str) -> dict:
         """σ of one setting over σ of another: at the end, and averaged over the run after its
         first 2 s (x, y and heading)."""
-        a, b = self.band(label_3d), self.band(label_2d)
+        a, b = self.band(label=label_3d), self.band(label=label_2d)
         late = b["time"].to_numpy() >= 2.0
         out = {}
         for e, name in (("ex", "x"), ("ey", "y"), ("eheading", "heading")):
@@ -310,7 +292,7 @@ class Outcome:
         """x, y and heading error, mean ± σ over trials, 2D against 3D (bounded, snapshot)."""
         fig, axes = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
         for mode in MODES:
-            band = self.band(f"{profile} bounded snapshot {mode}")
+            band = self.band(label=f"{profile} bounded snapshot {mode}")
             plot_error_bands(band, axes, label=mode, color=COLOURS[mode])
         if hallway is not None:
             for ax in axes:
@@ -332,7 +314,7 @@ class Outcome:
         return {"gain_cm": float(after - before), "final_cm": float(gap[-1])}
 
     def _position_spread(self, label: str):
-        band = self.band(label)
+        band = self.band(label=label)
         return band["time"].to_numpy(), 100 * np.hypot(band["ex_std"], band["ey_std"]).to_numpy()
 
     def plot_tilt_and_spread(self, duration=None):
@@ -364,7 +346,7 @@ class Outcome:
         fig, axes = plt.subplots(3, 2, figsize=(12, 8), sharex="col")
         for col, profile in enumerate(PROFILES):
             for mode in IMPROVED_MODES:
-                band = self.band(f"{profile} improved realistic {mode}")
+                band = self.band(label=f"{profile} improved realistic {mode}")
                 plot_error_bands(band, axes[:, col], label=mode, color=COLOURS[mode])
             axes[0, col].set_title(f"{TRAJECTORIES[profile]}, improved matcher")
         axes[0, 0].legend(loc="upper left", fontsize=8)
@@ -553,7 +535,7 @@ def reproduction(results: dict, trials: int) -> list[dict]:
 
 def _mean_offset_cm(outcome: Outcome, label: str, reference: str, error: str = "ex") -> float:
     """The largest distance between two settings' mean errors along the run (cm)."""
-    a, b = outcome.band(label), outcome.band(reference)
+    a, b = outcome.band(label=label), outcome.band(label=reference)
     gap = a[f"{error}_mean"].to_numpy() - b[f"{error}_mean"].to_numpy()
     return 100 * float(np.max(np.abs(gap)))
 

@@ -24,11 +24,14 @@ if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
 __all__ = [
+    "PAIR_ERROR_LABELS",
     "RelationErrors",
     "RelationSet",
     "RunErrors",
+    "pair_error_summary",
     "relation_closures",
     "relation_errors",
+    "relation_indices",
     "relation_trajectory",
     "run_errors",
 ]
@@ -175,16 +178,81 @@ def _stamp_index(times: np.ndarray) -> dict:
     return index
 
 
-def _relation_indices(times: np.ndarray, relations: RelationSet) -> tuple[np.ndarray, np.ndarray]:
-    """The positions in ``times`` of each relation's two stamps (-1 where a stamp is not there),
-    two integer arrays of shape (len(relations),)."""
-    index = _stamp_index(times)
+def relation_indices(times: ArrayLike, relations: RelationSet) -> tuple[np.ndarray, np.ndarray]:
+    """Where each relation's two stamps are among ``times``.
+
+    Parameters
+    ----------
+    times : array_like, shape (N,)
+        Scan time stamps, seconds; matched to the relations' stamps to the microsecond (the
+        first of repeated stamps).
+    relations : RelationSet
+
+    Returns
+    -------
+    i1, i2 : numpy.ndarray of intp, shape (len(relations),)
+        The positions in ``times`` of each relation's ``t1`` and ``t2``; -1 where a stamp is not
+        there.
+    """
+    index = _stamp_index(np.asarray(times, dtype=float))
 
     def positions(stamps):
         rounded = np.round(stamps, _STAMP_DECIMALS)
         return np.array([index.get(float(t), -1) for t in rounded], dtype=np.intp)
 
     return positions(relations.t1), positions(relations.t2)
+
+
+def pair_error_summary(estimates: ArrayLike, truths: ArrayLike, usable: ArrayLike) -> dict:
+    """Errors of pair matches against their true motions, over the usable ones.
+
+    Parameters
+    ----------
+    estimates, truths : array_like, shape (P, 3)
+        Estimated and true ``reference_from_current`` motions ``(x, y, psi)``, metres and radians.
+    usable : array_like of bool, shape (P,)
+        Which estimates count (an unusable match's pose is not an estimate).
+
+    Returns
+    -------
+    dict
+        ``translation_median_cm``, ``translation_p95_cm``, ``translation_max_cm`` (the length
+        of the x, y error), ``rotation_median_deg``, ``rotation_p95_deg`` (|heading error|) over
+        the usable matches (NaN when there are none), and ``unusable``, their count.
+    """
+    estimates, truths = check_poses(estimates, "estimates"), check_poses(truths, "truths")
+    usable = np.asarray(usable, dtype=bool).reshape(-1)
+    if not (estimates.shape == truths.shape and usable.shape == estimates.shape[:1]):
+        raise ValueError(
+            f"expected as many estimates, truths and usable flags, got {estimates.shape[0]}, "
+            f"{truths.shape[0]} and {usable.size}"
+        )
+    error = estimates[usable] - truths[usable]
+    translation = 100 * np.hypot(error[:, 0], error[:, 1])
+    rotation = np.abs(np.degrees(wrap_angle(error[:, 2])))
+
+    def stat(values, function):
+        return float(function(values)) if values.size else math.nan
+
+    return {
+        "translation_median_cm": stat(translation, np.median),
+        "translation_p95_cm": stat(translation, lambda v: np.percentile(v, 95)),
+        "translation_max_cm": stat(translation, np.max),
+        "rotation_median_deg": stat(rotation, np.median),
+        "rotation_p95_deg": stat(rotation, lambda v: np.percentile(v, 95)),
+        "unusable": int(np.count_nonzero(~usable)),
+    }
+
+
+PAIR_ERROR_LABELS = {
+    "translation_median_cm": "translation median (cm)",
+    "translation_p95_cm": "translation p95 (cm)",
+    "translation_max_cm": "translation max (cm)",
+    "rotation_median_deg": "rotation median (deg)",
+    "rotation_p95_deg": "rotation p95 (deg)",
+    "unusable": "unusable",
+}
+"""Column labels, with units, for the keys of :func:`pair_error_summary`."""
 
 
 def relation_errors(times: ArrayLike, poses: ArrayLike, relations: RelationSet) -> RelationErrors:
@@ -217,7 +285,7 @@ def relation_errors(times: ArrayLike, poses: ArrayLike, relations: RelationSet) 
     if not np.all(np.isfinite(times)):
         raise ValueError("Expected finite time stamps of the estimate")
     _repeated_stamps(times, poses, "the estimate", _STAMP_DECIMALS)
-    i1, i2 = _relation_indices(times, relations)
+    i1, i2 = relation_indices(times, relations)
     found = (i1 >= 0) & (i2 >= 0)
     a, b = i1[found], i2[found]
     estimated = relative(poses[a], poses[b]) if a.size else np.zeros((0, 3))
@@ -339,7 +407,7 @@ def relation_trajectory(
     _repeated_stamps(times, poses, "the estimate", _STAMP_DECIMALS)
     if not (relation_sigma > 0 and relation_sigma_rotation_deg > 0):
         raise ValueError("relation_sigma and relation_sigma_rotation_deg must be positive")
-    i1, i2 = _relation_indices(times, relations)
+    i1, i2 = relation_indices(times, relations)
     keep = (i1 >= 0) & (i2 >= 0) & (i1 != i2)
     if not keep.any():
         raise ValueError("no relation joins two of the estimate's stamps")

@@ -9,6 +9,7 @@ book's chapters show.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import numbers
 from collections.abc import Mapping
@@ -21,6 +22,7 @@ from .trials import ERROR_COLUMNS
 
 __all__ = [
     "SUMMARY_LABELS",
+    "SweepOutcome",
     "final_errors",
     "final_summary",
     "heading_failures",
@@ -408,3 +410,55 @@ def summary_table(
     frame = frame.rename(columns=lambda k: names.get(k, k))
     styler = frame.style.format(f"{{:.{digits}f}}").format("{:.0f}", subset=counts)
     return styler.set_caption(caption) if caption else styler
+
+
+@dataclasses.dataclass
+class SweepOutcome:
+    """A sweep's errors in the navigation frame and their statistics, by setting.
+
+    Parameters
+    ----------
+    swept : pandas.DataFrame
+        From :func:`~ladar_core.evaluation.sweeps.sweep` (``attrs`` with its counts).
+    start_poses : mapping of str to array_like, shape (3,)
+        Trajectory name to its true first pose (see :func:`in_navigation_frame`).
+    by : str or sequence of str
+        The columns that tell settings apart.
+    threshold_deg : float
+        A heading jump larger than this is a wrong turn (:func:`heading_failures`).
+
+    Attributes
+    ----------
+    frame : pandas.DataFrame
+        ``swept`` in the navigation frame.
+    bands, per_trial, over_trials, turns : pandas.DataFrame
+        :func:`summarize`, :func:`final_errors` (both frames) and :func:`heading_failures` of it.
+    """
+
+    swept: pd.DataFrame
+    start_poses: Mapping
+    by: str | tuple = "label"
+    threshold_deg: float = 45.0
+
+    def __post_init__(self):
+        self.frame = in_navigation_frame(self.swept, self.start_poses)
+        self.bands = summarize(self.frame, by=self.by)
+        self.per_trial, self.over_trials = final_errors(self.frame, by=self.by)
+        self.turns = heading_failures(self.frame, by=self.by, threshold_deg=self.threshold_deg)
+
+    def sweep_record(self, seconds: float) -> dict:
+        """The sweep's counts of trials (``trials``, ``computed``, ``cached`` from the cache)
+        and ``seconds``, its wall time as given."""
+        counts = {k: self.swept.attrs[k] for k in ("trials", "computed", "cached")}
+        return {**counts, "seconds": seconds}
+
+    def band(self, **columns) -> pd.DataFrame:
+        """The mean and σ over trials along the run of one setting (:func:`select_rows`)."""
+        return select_rows(self.bands, **columns)
+
+    def summary(self, **columns) -> dict:
+        """:func:`final_summary` of one setting, with ``wrong_turns``: its trials whose heading
+        jumped by more than ``threshold_deg``."""
+        summary = final_summary(self.over_trials, self.per_trial, **columns)
+        summary["wrong_turns"] = int(select_rows(self.turns, **columns)["failed"].sum())
+        return summary
