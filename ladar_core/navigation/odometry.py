@@ -223,6 +223,11 @@ class OdometryResult:
     failures : collections.Counter of MatchFailure
         How many of the scans' matches were unusable, by kind of failure (the matches in
         ``results`` say why in words).
+    references : numpy.ndarray of int, shape (K,)
+        For each used scan, the position (in ``indices``) of the scan its match in ``results``
+        was made against: the keyframe, the scan before (a rescue) or a revisited keyframe; -1
+        for the first scan. ``results[k].pose`` estimates the motion from scan
+        ``references[k]`` to scan ``k``.
     """
 
     indices: np.ndarray
@@ -233,6 +238,7 @@ class OdometryResult:
     revisited: np.ndarray
     results: tuple
     failures: collections.Counter[MatchFailure]
+    references: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0, dtype=int))
 
     @property
     def n_unusable(self) -> int:
@@ -405,6 +411,7 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
     revisited = np.zeros(indices.size, dtype=bool)
     travelled = 0.0  # path length from the first scan to the last one done, metres
     results: list[MatchResult | None] = [None]
+    references = np.full(indices.size, -1, dtype=int)
     failures: collections.Counter[MatchFailure] = collections.Counter()
 
     def prepared(k: int) -> Scan:
@@ -412,7 +419,7 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
         return raw if scan_velocity is None else deskew(raw, scan_velocity[k])
 
     stored = _Keyframes(indices.size)
-    key_id = stored.add(prepared(0), poses[0], travelled)
+    key_id = stored.add(prepared(0), poses[0], travelled, 0)
     # How far the keyframe already was when it was taken (up again): a revisited keyframe is
     # renewed once the motion grows past that by the keyframe span, not at once.
     key_reach, key_turn = 0.0, 0.0
@@ -439,6 +446,7 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
             pose=relative(key_pose, predicted), rotation_window=rotation_window, **sigmas
         )
         result = matcher.match(key_scan, scan, prior)
+        references[k] = stored.positions[key_id]
         if not result.usable:
             # Rescues, matched against the previous scan (which then becomes the keyframe):
             # first with the same prediction (the keyframe may just be too far behind), then
@@ -460,11 +468,12 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
                 rescue = matcher.match(previous_scan, scan, rescue_prior)
                 if rescue.usable and (degenerate_allowed or not rescue.degenerate):
                     if key_scan is not previous_scan:  # else it is stored already
-                        key_id = stored.add(previous_scan, poses[k - 1], travelled)
+                        key_id = stored.add(previous_scan, poses[k - 1], travelled, k - 1)
                         key_pose = stored.poses[key_id]
                         key_reach, key_turn = 0.0, 0.0
                         keyframe[k - 1] = True
                     result = rescue
+                    references[k] = k - 1
                     break
         results.append(result)
         if result.usable:
@@ -492,8 +501,9 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
                 )
                 poses[k] = compose(stored.poses[key_id], result.pose)
                 results[-1] = result
+                references[k] = stored.positions[key_id]
             elif renew:
-                key_id = stored.add(scan, poses[k], travelled)
+                key_id = stored.add(scan, poses[k], travelled, k)
                 key_reach, key_turn = 0.0, 0.0
                 keyframe[k] = True
         else:
@@ -516,6 +526,7 @@ def _single_pass(scans, indices, times, matcher, config, scan_velocity, progress
         revisited=revisited,
         results=tuple(results),
         failures=failures,
+        references=references,
     )
 
 
@@ -524,13 +535,16 @@ class _Keyframes:
 
     def __init__(self, capacity: int):
         self.scans: list[Scan] = []
+        self.positions: list[int] = []
         self.poses = np.empty((capacity, 3))
         self.travelled = np.empty(capacity)
 
-    def add(self, scan: Scan, pose: np.ndarray, travelled: float) -> int:
-        """Store a keyframe with the path length travelled when it was taken; its number."""
+    def add(self, scan: Scan, pose: np.ndarray, travelled: float, position: int) -> int:
+        """Store a keyframe, the scan at ``position`` of the scans used, with the path length
+        travelled when it was taken; its number."""
         self.poses[len(self.scans)] = pose
         self.travelled[len(self.scans)] = travelled
+        self.positions.append(position)
         self.scans.append(scan)
         return len(self.scans) - 1
 
