@@ -2,7 +2,9 @@
 
 No absolute path of the build machine anywhere in it, and every page looked at in headless
 Chromium: no console error, every image loaded, nothing wider than the content column outside a
-box that scrolls. The first screen of each page goes to ``build/screenshots/<page>.png``.
+box that scrolls. The first screen of each page goes to ``build/screenshots/<page>.png``, and
+what was looked at per page (images, console messages, the column's width) to
+``build/screenshots/report.json``.
 The browser runs offline: resources of other hosts (MathJax, the widget manager, from their
 CDNs) fail to load alike on every machine and are not counted. Skipped when there is no build
 (run ``make book`` first) and, for the browser test, without Debian's ``chromium`` and
@@ -11,6 +13,7 @@ CDNs) fail to load alike on every machine and are not counted. Skipped when ther
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import shutil
@@ -134,17 +137,18 @@ def browser():
     driver.quit()
 
 
-def _look_at(driver, page: str) -> list[str]:
-    """Open one page and return what is wrong with it (one line per finding)."""
+def _look_at(driver, page: str) -> tuple[list[str], dict]:
+    """Open one page; what is wrong with it (one line per finding) and what was looked at."""
     path = HTML / f"{page}.html"
     if not path.is_file():
-        return [f"{path.relative_to(ROOT)} missing"]
+        return [f"{path.relative_to(ROOT)} missing"], {}
     driver.get_log("browser")  # drop the page before's messages
     driver.get(path.as_uri())
     SCREENSHOTS.mkdir(parents=True, exist_ok=True)
     driver.save_screenshot(str(SCREENSHOTS / f"{page}.png"))
     problems = []
-    for entry in driver.get_log("browser"):
+    log = driver.get_log("browser")
+    for entry in log:
         if entry["level"] == "SEVERE" and not OFFLINE.match(entry["message"]):
             problems.append(f"console error: {entry['message'][:300]}")
     for src in driver.execute_script(IMAGES_JS):
@@ -157,11 +161,23 @@ def _look_at(driver, page: str) -> list[str]:
             f"wider than the column ({layout['column']} px) by {o['past']} px, not in a "
             f"scrolling box: <{o['element']}> in {o['where']}: {o['text']!r}"
         )
-    return problems
+    looked = {
+        "images": driver.execute_script("return document.images.length"),
+        "console_messages": len(log),
+        "offline_fetches_ignored": sum(bool(OFFLINE.match(e["message"])) for e in log),
+        "column_px": layout["column"],
+        "problems": len(problems),
+    }
+    return problems, looked
 
 
 def test_every_page_in_a_browser(browser):
-    report = {page: _look_at(browser, page) for page in PAGES}
+    looks = {page: _look_at(browser, page) for page in PAGES}
+    report = {page: problems for page, (problems, _) in looks.items()}
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    (SCREENSHOTS / "report.json").write_text(
+        json.dumps({page: looked for page, (_, looked) in looks.items()}, indent=1) + "\n"
+    )
     bad = {page: problems for page, problems in report.items() if problems}
     lines = [
         f"{page}: {len(problems)} problems\n  " + "\n  ".join(problems)
