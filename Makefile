@@ -27,7 +27,7 @@ help:
 	@echo "make book    execute every chapter and build the HTML book (build/html/index.html)"
 	@echo "make test    run the test suite"
 	@echo "make lab     open the chapters in JupyterLab"
-	@echo "make bench   run the benchmarks (build/bench.json, build/drift.json)"
+	@echo "make bench   run the benchmarks (build/bench.json, build/drift.json, build/generality.json)"
 	@echo "make lint    ruff, and the import layering contract (import-linter)"
 	@echo "make clean   remove build/ (distclean also removes .venv)"
 	@echo "QUICK=1      run chapters at reduced scale"
@@ -75,6 +75,7 @@ bench: $(STAMP)
 	@mkdir -p build
 	$(BIN)/python bench/run.py --output build/bench.json
 	$(BIN)/python bench/drift.py --output build/drift.json
+	$(BIN)/python bench/generality.py --output build/generality.json
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
