@@ -15,7 +15,11 @@ Per run and matcher:
 
 The summary per matcher gives the median, 90th percentile and worst drift, the runs above
 10 cm/min, the 3σ shares, and the worst runs' parameters (replay one with
-``family_member(seed)``).
+``family_member(seed)``); over all runs, and over the runs whose scenes constrain the motion
+(at least 95 % of the scans, taken without noise at the true poses, fix both axes:
+:mod:`ladar_core.evaluation.observability`). In a featureless corridor with its end out of range
+no matcher can measure the motion along it; there the right answer is the degenerate flag, which
+the 3σ share checks.
 """
 
 from __future__ import annotations
@@ -29,6 +33,8 @@ from pathlib import Path
 import numpy as np
 
 from ladar_core.evaluation.jobs import run_jobs
+from ladar_core.evaluation.metrics import match_sigma_check
+from ladar_core.evaluation.observability import observable_scans
 from ladar_core.frames import relative, wrap_angle
 from ladar_core.matchers import make_matcher
 from ladar_core.matchers.registry import REGISTRY
@@ -38,6 +44,9 @@ from ladar_core.sim.scene_family import family_member
 MATCHERS = tuple(REGISTRY)
 WINDOW_S = 10.0
 SIGMAS = 3.0
+# A run counts as one the scene constrains when at least this share of its scans, taken without
+# noise at the true poses, fix both axes (ladar_core.evaluation.observability).
+OBSERVABLE = 0.95
 
 
 def score(result, truth_poses: np.ndarray) -> dict:
@@ -56,18 +65,7 @@ def score(result, truth_poses: np.ndarray) -> dict:
         stretch = float(np.max(np.hypot(*(est - true)[:, :2].T))) * 60.0 / WINDOW_S
     else:
         stretch = float(position.max()) / minutes
-    checked = beyond = 0
-    for k, match in enumerate(result.results):
-        if match is None or not match.usable:
-            continue
-        motion = relative(truth[result.references[k]], truth[k])
-        e = match.pose - motion
-        e[2] = wrap_angle(e[2])
-        sd = np.sqrt(np.diag(match.covariance))
-        trusted = np.array([not match.degenerate_x, not match.degenerate_y, True])
-        trusted &= np.isfinite(sd) & (sd > 0)
-        checked += int(trusted.sum())
-        beyond += int(np.count_nonzero(np.abs(e[trusted]) > SIGMAS * sd[trusted]))
+    check = match_sigma_check(result, truth, sigmas=SIGMAS)
     return {
         "drift_cm_per_min": 100 * float(position.max()) / minutes,
         "final_cm_per_min": 100 * float(position[-1]) / minutes,
@@ -75,8 +73,8 @@ def score(result, truth_poses: np.ndarray) -> dict:
         "worst_10s_cm_per_min": 100 * stretch,
         "unusable": result.n_unusable,
         "degenerate": result.n_degenerate,
-        "axes_checked": checked,
-        "axes_beyond_3sigma": beyond,
+        "axes_checked": int(check.checked.sum()),
+        "axes_beyond_3sigma": int(check.beyond.sum()),
     }
 
 
@@ -84,7 +82,14 @@ def one_run(seed: int) -> dict:
     """Simulate family member ``seed`` and score every matcher on it."""
     member = family_member(seed)
     run = member.simulate()
-    out = {"parameters": member.parameters(), "scans": len(run.scans), "matchers": {}}
+    # The family's scanners sit at the vehicle's origin.
+    observable = observable_scans(member.scene, member.sensor, run.truth.poses)
+    out = {
+        "parameters": member.parameters(),
+        "scans": len(run.scans),
+        "observable_share": float(observable.mean()),
+        "matchers": {},
+    }
     for name in MATCHERS:
         start = time.perf_counter()
         result = run_odometry(run.scans, make_matcher(name), OdometryConfig.for_matcher(name))
@@ -96,6 +101,8 @@ def one_run(seed: int) -> dict:
 
 
 def summary(runs: list[dict], name: str, worst: int) -> dict:
+    if not runs:
+        return {"runs": 0}
     rows = [r["matchers"][name] for r in runs]
     drift = np.array([r["drift_cm_per_min"] for r in rows])
     heading = np.array([r["heading_deg_per_min"] for r in rows])
@@ -139,26 +146,37 @@ def main(argv=None) -> int:
     start = time.perf_counter()
     seeds = range(args.first_seed, args.first_seed + args.runs)
     runs = run_jobs(one_run, seeds, workers=args.workers)
+    observable = [r for r in runs if r["observable_share"] >= OBSERVABLE]
     report = {
         "runs": len(runs),
         "seeds": [seeds.start, seeds.stop - 1],
+        "observable_runs": len(observable),
         "matchers": {name: summary(runs, name, args.worst) for name in MATCHERS},
+        "matchers_observable_runs": {
+            name: summary(observable, name, args.worst) for name in MATCHERS
+        },
         "per_run": runs,
         "seconds": time.perf_counter() - start,
     }
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(json.dumps(report, indent=2) + "\n")
-    print(
-        f"{'matcher':10} {'median':>7} {'p90':>7} {'worst':>8} {'>10':>4} {'>3xICP':>6} "
-        f"{'°/min p90':>9} {'3σ share':>8}   cm/min drift over {len(runs)} runs"
-    )
-    for name, s in report["matchers"].items():
-        d = s["drift_cm_per_min"]
+    for key, label in (
+        ("matchers", f"all {len(runs)} runs"),
+        ("matchers_observable_runs", f"the {len(observable)} runs the scene constrains"),
+    ):
         print(
-            f"{name:10} {d['median']:7.2f} {d['p90']:7.2f} {d['worst']:8.1f} "
-            f"{s['runs_above_10_cm_per_min']:4d} {s['runs_worse_than_3x_icp']:6d} "
-            f"{s['heading_deg_per_min']['p90']:9.3f} {100 * s['share_beyond_3sigma']:7.2f}%"
+            f"{'matcher':10} {'median':>7} {'p90':>7} {'worst':>8} {'>10':>4} {'>3xICP':>6} "
+            f"{'°/min p90':>9} {'3σ share':>8}   cm/min drift over {label}"
         )
+        for name, s in report[key].items():
+            if not s["runs"]:
+                continue
+            d = s["drift_cm_per_min"]
+            print(
+                f"{name:10} {d['median']:7.2f} {d['p90']:7.2f} {d['worst']:8.1f} "
+                f"{s['runs_above_10_cm_per_min']:4d} {s['runs_worse_than_3x_icp']:6d} "
+                f"{s['heading_deg_per_min']['p90']:9.3f} {100 * s['share_beyond_3sigma']:7.2f}%"
+            )
     worst = report["matchers"]["histogram"]["worst_runs"]
     print("worst runs of the default matcher (replay: family_member(seed)):")
     for w in worst:

@@ -232,16 +232,20 @@ ch.matcher_table(records, matchers)
 # share is of all scans; a wrong turn is a trial whose heading error passed 90° at some scan
 # (`experiments.heading_failures`: a quarter or half turn picked from a look-alike peak).
 #
-# Only the improved histogram and the line matcher report degeneracy at all: the thesis-exact
-# matcher and ICP have no such test. In the hallway none of them can measure the motion along
-# the walls once the far end is out of sight, and each fails in its own way: the thesis-exact
-# matcher, searching around zero motion, finds the vehicle standing still (it drifts
+# Every matcher says which axes it cannot measure: the improved histogram and the line matcher
+# from their refinements, ICP from its final correspondences and the thesis-exact matcher from the
+# two scans' line normals (`ladar_core.matchers.constraints`); ICP's and the thesis-exact
+# matcher's poses stay their own. In the hallway none of them can measure the motion along the
+# walls once the far end is out of sight, and all flag the axis (the thesis-exact matcher
+# {glue:text}`ch11_hallway_thesis_degenerate:.0f` % of the scans, ICP
+# {glue:text}`ch11_hallway_icp_degenerate:.0f` %, the improved histogram
+# {glue:text}`ch11_hallway_histogram_degenerate:.0f` %, the line matcher
+# {glue:text}`ch11_hallway_lines_degenerate:.0f` %); what they do with it differs. The
+# thesis-exact matcher, searching around zero motion, finds the vehicle standing still (it drifts
 # {glue:text}`ch11_hallway_thesis_m_per_min:.0f` m/min, near the walking speed of 60 m/min);
 # ICP slides along the walls ({glue:text}`ch11_hallway_icp_drift:.0f` cm/min point-to-plane);
-# the improved histogram and the line matcher flag the axis
-# ({glue:text}`ch11_hallway_histogram_degenerate:.0f` % and
-# {glue:text}`ch11_hallway_lines_degenerate:.0f` % of the scans) and hold it at the
-# constant-velocity prediction, which keeps them nearer the truth
+# the improved histogram and the line matcher hold the axis at the constant-velocity
+# prediction, which keeps them nearer the truth
 # ({glue:text}`ch11_hallway_histogram_drift:.0f` and {glue:text}`ch11_hallway_lines_drift:.0f`
 # cm/min) without making them right.
 

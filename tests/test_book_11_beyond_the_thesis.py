@@ -90,14 +90,12 @@ def test_in_scan_motion_explains_much_of_the_thesis_matchers_drift(results):
 
 
 @pytest.mark.notebook
-def test_only_the_matchers_with_a_degeneracy_test_flag_the_hallway(results):
+def test_every_matcher_flags_the_hallway(results):
     hallway = results["table"]["hallway"]
-    for matcher in ("thesis", "icp", "icp-point"):
-        assert hallway[matcher]["degenerate_share"] == 0.0
-    # Once the far end of the hallway is out of sight (about 20 s into the walk) the improved
-    # matcher flags its matches (measured 36 % of 30 s), the line matcher likewise (43 %).
-    assert hallway["histogram"]["degenerate_share"] > 0.2
-    assert hallway["lines"]["degenerate_share"] > 0.2
+    # Once the far end of the hallway is out of sight (about 20 s into the walk) every matcher
+    # flags its matches (the improved one measured 36 % of 30 s, the line matcher 43 %).
+    for matcher in hallway:
+        assert hallway[matcher]["degenerate_share"] > 0.2, matcher
     assert hallway["histogram"]["drift_cm_per_min"] < hallway["thesis"]["drift_cm_per_min"] / 10
     # Searching around zero motion, the thesis-exact matcher sees the cart stand still: its
     # drift is about the walking speed, 1 m/s = 6000 cm/min (measured 5874).

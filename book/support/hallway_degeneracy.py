@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from ladar_core.evaluation.metrics import run_errors
+from ladar_core.evaluation.metrics import match_sigma_check, run_errors
 from ladar_core.evaluation.results import reproduction_row
 from ladar_core.frames import compose, relative, rotation_2d, wrap_angle
 from ladar_core.matchers import HistogramMatcher, ThesisHistogramMatcher
@@ -257,14 +257,19 @@ def _sigmas(od) -> np.ndarray:
 
 def improved_flags(od, run, hallway_from: float) -> dict:
     """:func:`flag_stats` of the improved run ``od``, with the median 1-σ across the hallway
-    (mm, steps after ``hallway_from`` s) and the final errors (m, degrees)."""
+    (mm, steps after ``hallway_from`` s), the share of those steps whose error across is beyond
+    3σ, and the final errors (m, degrees)."""
     t = run.truth.times[1:] - run.truth.times[0]
     usable = np.array([r.usable for r in od.results[1:]])
     in_hall = (t >= hallway_from) & usable
     errors = run_errors(od.times, od.poses, run.truth.times, run.truth.poses).summary()
+    check = match_sigma_check(
+        od, run.truth.poses[od.indices], select=np.concatenate([[False], in_hall])
+    )
     return {
         **flag_stats(od, run),
         "sigma_across_median_mm": float(np.nanmedian(1000 * _sigmas(od)[in_hall, 1])),
+        "across_beyond_3sigma_share": float(check.beyond[1] / max(check.checked[1], 1)),
         "final_position_m": errors["final_position_m"],
         "final_heading_deg": errors["final_heading_deg"],
     }

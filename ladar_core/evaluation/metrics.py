@@ -28,6 +28,8 @@ __all__ = [
     "RelationErrors",
     "RelationSet",
     "RunErrors",
+    "SigmaCheck",
+    "match_sigma_check",
     "pair_error_summary",
     "relation_closures",
     "relation_errors",
@@ -242,6 +244,74 @@ def pair_error_summary(estimates: ArrayLike, truths: ArrayLike, usable: ArrayLik
         "rotation_p95_deg": stat(rotation, lambda v: np.percentile(v, 95)),
         "unusable": int(np.count_nonzero(~usable)),
     }
+
+
+@dataclasses.dataclass(frozen=True)
+class SigmaCheck:
+    """How often matches are wrong by more than the σ they report, per axis ``(x, y, psi)``.
+
+    Attributes
+    ----------
+    checked : numpy.ndarray of int, shape (3,)
+        Axes checked: of the usable matches, those not flagged degenerate along the axis and with
+        a finite, positive σ (ψ is never flagged).
+    beyond : numpy.ndarray of int, shape (3,)
+        Of those, how many have an error beyond ``sigmas`` times their σ.
+    sigmas : float
+    """
+
+    checked: np.ndarray
+    beyond: np.ndarray
+    sigmas: float
+
+    @property
+    def share(self) -> float:
+        """Share of all checked axes beyond ``sigmas`` σ (NaN when none was checked)."""
+        total = int(self.checked.sum())
+        return int(self.beyond.sum()) / total if total else math.nan
+
+
+def match_sigma_check(result, truth_poses: ArrayLike, *, sigmas: float = 3.0, select=None):
+    """Check an odometry run's matches against the true motion between the scans each matched.
+
+    "Usable" should mean right within the σ reported: for Gaussian errors about 0.3 % of the
+    axes are beyond 3σ.
+
+    Parameters
+    ----------
+    result : OdometryResult
+        With ``results`` and ``references`` (the scan each match was made against).
+    truth_poses : array_like, shape (K, 3)
+        True poses of the scans ``result`` used (``truth.poses[result.indices]``).
+    sigmas : float
+    select : array_like of bool, shape (K,), optional
+        Which scans' matches to check (default all).
+
+    Returns
+    -------
+    SigmaCheck
+    """
+    truth = check_poses(truth_poses, "truth poses")
+    if truth.shape[0] != len(result.results):
+        raise ValueError(
+            f"expected one true pose per scan used ({len(result.results)}), got {truth.shape[0]}"
+        )
+    keep = np.ones(truth.shape[0], dtype=bool) if select is None else np.asarray(select, bool)
+    checked = np.zeros(3, dtype=int)
+    beyond = np.zeros(3, dtype=int)
+    for k, match in enumerate(result.results):
+        if match is None or not match.usable or not keep[k]:
+            continue
+        motion = relative(truth[result.references[k]], truth[k])
+        error = match.pose - motion
+        error[2] = wrap_angle(error[2])
+        with np.errstate(invalid="ignore"):
+            sd = np.sqrt(np.diag(match.covariance))
+        trusted = np.array([not match.degenerate_x, not match.degenerate_y, True])
+        trusted &= np.isfinite(sd) & (sd > 0)
+        checked += trusted
+        beyond += trusted & (np.abs(error) > sigmas * np.where(trusted, sd, 0.0))
+    return SigmaCheck(checked=checked, beyond=beyond, sigmas=sigmas)
 
 
 PAIR_ERROR_LABELS = {

@@ -61,7 +61,7 @@ class MatchFailure(enum.StrEnum):
         peak at all (``histogram``).
     OUTSIDE_SEARCH_WINDOW
         No line of one scan has a counterpart in the other within the search windows about the
-        prior (``lines``).
+        prior (``lines``); the refined match ends outside the windows searched (``histogram``).
     TOO_FEW_LINE_PAIRS
         Fewer than ``min_pairs`` current lines agree on the rotation, or stay paired in the
         refinement (``lines``).
@@ -73,6 +73,9 @@ class MatchFailure(enum.StrEnum):
     SINGULAR
         The refinement's normal equations are singular: the correspondences (``histogram``) or
         the paired lines (``lines``) fix nothing.
+    AMBIGUOUS
+        The scans fit two different motions about equally well: the one found and the one the
+        refinement reaches from the prior (``histogram``).
     LOW_FITNESS
         ICP's fitness, the share of points with a correspondence, is below ``min_fitness``
         (``icp``, ``icp-point``).
@@ -91,6 +94,7 @@ class MatchFailure(enum.StrEnum):
     TOO_FEW_CORRESPONDENCES = "too-few-correspondences"
     NOT_CONVERGED = "refinement-not-converged"
     SINGULAR = "singular-normal-equations"
+    AMBIGUOUS = "ambiguous-match"
     LOW_FITNESS = "low-icp-fitness"
 
 

@@ -40,6 +40,7 @@ from ..prep.features import LocalGeometry, local_geometry
 from ..prep.filters import check_filter_setting, moving_average
 from ..scan import Scan
 from .base import Matcher, MatchFailure, MatchResult, MotionPrior, configured
+from .constraints import MIN_CONSTRAINT_SHARE, MIN_DIRECTION_SUPPORT, summarize_constraints
 from .correlation import gaussian_spectrum
 from .diagnostics import HistogramDiagnostics
 
@@ -109,6 +110,23 @@ class HistogramConfig:
         Fewest correspondences, as a share of the current scan's line points, for a usable match.
         With refinement the match quality is that share (the overlap of the two scans); without,
         the distinctness of the rotation peak.
+    correlated_points : float, optional
+        How many of the refinement's residuals share one local line fit, by which the covariance
+        from the residuals is scaled up (default ``2 * half_window + 1``, a fit's points).
+    motion_sigma_share : float
+        Share of the matched translation (turn) added in quadrature to the translation (rotation)
+        σ: what the residuals do not see, in-scan motion left after compensation and walls
+        sampled at other places from the moved scanner.
+
+    ambiguity_distance : float
+        A refined match further than this from the prior's translation, metres, is checked
+        against the refinement run from the prior itself; a fit there as good (its inlier share
+        within ``ambiguity_margin``) and further than this from the first makes the match
+        ambiguous: not taken.
+    ambiguity_margin : float
+
+    A refined match that ends outside the search windows about the prior is not taken: the
+    histogram step searched nothing there.
     """
 
     angle_bin_deg: float = 0.1
@@ -130,9 +148,13 @@ class HistogramConfig:
     refine_max_points: int = 1000
     min_gate: float = 0.05
     max_normal_angle_deg: float = 30.0
-    min_constraint_share: float = 0.01
-    min_direction_support: float = 3.0
+    min_constraint_share: float = MIN_CONSTRAINT_SHARE
+    min_direction_support: float = MIN_DIRECTION_SUPPORT
     min_inlier_share: float = 0.25
+    correlated_points: float | None = None
+    motion_sigma_share: float = 0.05
+    ambiguity_distance: float = 0.05
+    ambiguity_margin: float = 0.05
 
     def __post_init__(self):
         positive = (
@@ -152,8 +174,13 @@ class HistogramConfig:
             "min_axis_support",
             "max_normal_angle_deg",
             "min_direction_support",
+            "motion_sigma_share",
+            "ambiguity_distance",
+            "ambiguity_margin",
         )
         check_real_fields(self, non_negative, low=0.0)
+        if self.correlated_points is not None:
+            check_real_fields(self, ("correlated_points",), low=1.0)
         check_real_fields(self, ("across_tolerance_deg",), low=0.0, high=90.0)
         check_real_fields(
             self, ("min_linearity", "min_constraint_share", "min_inlier_share"), low=0.0, high=1.0
@@ -223,6 +250,11 @@ class HistogramMatcher(Matcher):
         self._shifts = np.where(shifts >= cfg.window / 2, shifts - cfg.window, shifts)
         self._across = math.cos(math.radians(90.0 - cfg.across_tolerance_deg))
         self._cos_normal_angle = math.cos(math.radians(cfg.max_normal_angle_deg))
+        self._correlated_points = (
+            2.0 * cfg.half_window + 1.0
+            if cfg.correlated_points is None
+            else float(cfg.correlated_points)
+        )
 
     def __repr__(self) -> str:
         return f"HistogramMatcher({self.config})"
@@ -307,6 +339,13 @@ class HistogramMatcher(Matcher):
         diagnostics = dataclasses.replace(diagnostics, **refined.pop("diagnostics"))
         if refined["failure"]:
             return MatchResult.unusable(refined["code"], refined["failure"], diagnostics)
+        outside = _outside_windows(refined["pose"], prior_pose, translation_window, rotation_window)
+        if outside:
+            return MatchResult.unusable(MatchFailure.OUTSIDE_SEARCH_WINDOW, outside, diagnostics)
+        if prior is not None:
+            ambiguity = self._rival(ref, cur, refined, prior_pose)
+            if ambiguity:
+                return MatchResult.unusable(MatchFailure.AMBIGUOUS, ambiguity, diagnostics)
         return MatchResult(
             pose=refined["pose"],
             usable=True,
@@ -406,6 +445,29 @@ class HistogramMatcher(Matcher):
         info["aligned_translation"] = aligned
         return translation, info
 
+    def _rival(self, ref: _Prepared, cur: _Prepared, refined: dict, prior_pose: np.ndarray) -> str:
+        """Why the refined match is ambiguous ("" when it is not): when it lies more than
+        ``ambiguity_distance`` from the prediction, the refinement is run again from the
+        prediction, and a second, different fit about as good (its inlier share within
+        ``ambiguity_margin``) means the scans fit two motions: the histogram peak chose one by
+        height alone."""
+        cfg = self.config
+        pose = refined["pose"]
+        if math.hypot(*(pose[:2] - prior_pose[:2])) <= cfg.ambiguity_distance:
+            return ""
+        rival = self._refine(ref, cur, prior_pose.copy(), prior_pose)
+        if rival["failure"]:
+            return ""
+        apart = math.hypot(*(rival["pose"][:2] - pose[:2]))
+        if apart <= cfg.ambiguity_distance:
+            return ""
+        if rival["inlier_share"] < refined["inlier_share"] - cfg.ambiguity_margin:
+            return ""
+        return (
+            f"two fits {apart:.2f} m apart: the histogram peak's ({refined['inlier_share']:.2f} "
+            f"of the points fit) and the prediction's ({rival['inlier_share']:.2f})"
+        )
+
     def _refine(self, ref: _Prepared, cur: _Prepared, seed: np.ndarray, prior_pose: np.ndarray):
         cfg = self.config
         geo_r, geo_c = ref.geometry, cur.geometry
@@ -446,47 +508,52 @@ class HistogramMatcher(Matcher):
                 "code": _REFINE_FAILURES[refined.status],
                 "diagnostics": {"refine_history": refined.history},
             }
-        eigenvalues, eigenvectors, inverse = kernels.information_summary(refined.hessian)
-        # A direction is unconstrained when its information is a negligible share of the total
-        # and no correspondence faces it: the slight tilt of noisy normals along a hallway's
-        # walls adds up to a little information that is noise, not a measurement.
-        support = np.full(2, np.inf)
-        degenerate = [False, False]
-        weak = np.zeros(2, dtype=bool)
-        if eigenvalues[0] < cfg.min_constraint_share * total:  # the smaller one
-            weak = eigenvalues < cfg.min_constraint_share * total
-            facing = np.abs(eigenvectors.T @ refined.matched_normal.T) >= 0.5
-            support = facing.astype(float) @ refined.robust_weight
-            weak &= support < cfg.min_direction_support
-            for value_is_weak, vector in zip(weak, eigenvectors.T, strict=True):
-                if value_is_weak:
-                    degenerate[0] |= abs(vector[0]) >= 0.5
-                    degenerate[1] |= abs(vector[1]) >= 0.5
-                    # Hold the unconstrained direction at the prior, not at what noise made of
-                    # it.
-                    pose[:2] += vector * float(vector @ (prior_pose[:2] - pose[:2]))
-        # A singular matrix has no finite entry in its cofactor inverse (all are over det = 0).
-        if weak.any() or not math.isfinite(inverse[0, 0]):
-            inverse = np.linalg.pinv(refined.hessian)
-        covariance = refined.sigma2 * inverse
-        for axis, flag in enumerate(degenerate):
-            if flag:
-                covariance[axis, :] = np.inf
-                covariance[:, axis] = np.inf
+        summary = summarize_constraints(
+            refined.hessian,
+            total,
+            refined.matched_normal,
+            refined.robust_weight,
+            sigma2=refined.sigma2,
+            min_constraint_share=cfg.min_constraint_share,
+            min_direction_support=cfg.min_direction_support,
+            correlated_points=self._correlated_points,
+            pose=pose,
+            motion_share=cfg.motion_sigma_share,
+        )
+        # The slight tilt of noisy normals along a hallway's walls adds up to a little
+        # information that is noise, not a measurement: such a direction keeps the prior.
+        pose = summary.hold_weak(pose, prior_pose[:2])
         return dict(
             failure="",
             pose=pose,
-            covariance=covariance,
-            degenerate=degenerate,
+            covariance=summary.covariance,
+            degenerate=summary.degenerate,
             inlier_share=refined.n_matched / max(refined.n_used, 1),
             diagnostics={
                 "refine_history": refined.history,
                 "refine_inliers": refined.n_matched,
                 "refine_sigma": math.sqrt(refined.sigma2),
-                "information_eigenvalues": eigenvalues / max(total, 1e-12),
-                "direction_support": support,
+                "information_eigenvalues": summary.eigenvalues / max(total, 1e-12),
+                "direction_support": summary.support,
             },
         )
+
+
+def _outside_windows(pose, prior_pose, translation_window: float, rotation_window: float) -> str:
+    """Why ``pose`` lies outside the search windows about ``prior_pose`` ("" when inside)."""
+    offset = pose[:2] - prior_pose[:2]
+    turn = abs(wrap_angle(pose[2] - prior_pose[2]))
+    if np.any(np.abs(offset) > translation_window):
+        return (
+            f"the refined match is {np.abs(offset).max():.3f} m from the prediction, outside "
+            f"the {translation_window:.3f} m translation window searched"
+        )
+    if turn > rotation_window:
+        return (
+            f"the refined match turns {math.degrees(turn):.1f} deg from the prediction, outside "
+            f"the {math.degrees(rotation_window):.1f} deg rotation window searched"
+        )
+    return ""
 
 
 def _flags_from_aligned(degenerate_aligned, alpha: float) -> tuple[bool, bool]:

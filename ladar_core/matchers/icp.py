@@ -5,6 +5,11 @@ Scans become point clouds at z = 0. Point-to-plane ICP needs normals; Open3D's
 scan's local line fits (:mod:`.features`) are used instead, and only points that lie on a line are
 kept. ICP needs an initial guess: the prior's pose (zero motion without one); it has no search
 window of its own beyond its correspondence distance.
+
+After ICP converges, its correspondences give the match's information matrix as for the histogram
+matcher's refinement (:mod:`.constraints`): the covariance, and the axes that the scans do not
+constrain (a hallway), flagged degenerate. The pose is ICP's own (the baseline is left as Open3D
+computes it; holding a flagged axis at the guess made ICP's drift on the scene family worse).
 """
 
 from __future__ import annotations
@@ -19,6 +24,13 @@ from ..prep.features import local_geometry
 from ..scan import Scan
 from ..sim.open3d_support import import_open3d
 from .base import Matcher, MatchFailure, MatchResult, MotionPrior, configured
+from .constraints import (
+    MIN_CONSTRAINT_SHARE,
+    MIN_DIRECTION_SUPPORT,
+    ConstraintSummary,
+    point_to_line_information,
+    summarize_constraints,
+)
 from .diagnostics import IcpDiagnostics
 
 __all__ = ["IcpConfig", "IcpMatcher"]
@@ -38,6 +50,10 @@ class IcpConfig:
         Open3D's convergence thresholds.
     min_fitness : float
         Least share of the current scan's points with a correspondence for a usable match.
+    min_constraint_share, min_direction_support, motion_sigma_share
+        Weak directions and covariance, as :class:`.histogram.HistogramConfig`'s.
+    correlated_points : float
+        Residuals that share one local line fit (the covariance is scaled up by it).
     """
 
     method: str = "point_to_plane"
@@ -46,13 +62,19 @@ class IcpConfig:
     relative_fitness: float = 1e-6
     relative_rmse: float = 1e-6
     min_fitness: float = 0.3
+    min_constraint_share: float = MIN_CONSTRAINT_SHARE
+    min_direction_support: float = MIN_DIRECTION_SUPPORT
+    correlated_points: float = 11.0
+    motion_sigma_share: float = 0.05
 
     def __post_init__(self):
         check_choice_field(self, "method", ("point_to_plane", "point_to_point"))
         check_real_fields(self, ("max_correspondence_distance",), low=0.0, low_open=True)
         check_integer_fields(self, ("max_iterations",), low=1)
         check_real_fields(self, ("relative_fitness", "relative_rmse"), low=0.0)
-        check_real_fields(self, ("min_fitness",), low=0.0, high=1.0)
+        check_real_fields(self, ("min_fitness", "min_constraint_share"), low=0.0, high=1.0)
+        check_real_fields(self, ("min_direction_support", "motion_sigma_share"), low=0.0)
+        check_real_fields(self, ("correlated_points",), low=1.0)
 
 
 class IcpMatcher(Matcher):
@@ -139,6 +161,43 @@ class IcpMatcher(Matcher):
                 f"ICP fitness {result.fitness:.2f} below {self.config.min_fitness:.2f}",
                 diagnostics,
             )
+        summary = self._constraints(source, target, result, pose)
+        if summary is None:
+            return MatchResult.unusable(
+                MatchFailure.LOW_FITNESS, "ICP kept no correspondence", diagnostics
+            )
         return MatchResult(
-            pose=pose, usable=True, quality=float(result.fitness), diagnostics=diagnostics
+            pose=pose,
+            usable=True,
+            quality=float(result.fitness),
+            degenerate_x=summary.degenerate[0],
+            degenerate_y=summary.degenerate[1],
+            covariance=summary.covariance,
+            diagnostics=diagnostics,
+        )
+
+    def _constraints(self, source, target, result, pose: np.ndarray) -> ConstraintSummary | None:
+        """What ICP's final correspondences fix of the pose (None without any)."""
+        pairs = np.asarray(result.correspondence_set)
+        if pairs.shape[0] == 0:
+            return None
+        cfg = self.config
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        rotated = np.asarray(source.points)[pairs[:, 0], :2] @ np.array([[c, s], [-s, c]])
+        normal = np.asarray(target.normals)[pairs[:, 1], :2]
+        residual = np.einsum(
+            "ij,ij->i", normal, rotated + pose[:2] - np.asarray(target.points)[pairs[:, 1], :2]
+        )
+        weight = np.ones(pairs.shape[0])
+        return summarize_constraints(
+            point_to_line_information(rotated, normal, weight),
+            float(pairs.shape[0]),
+            normal,
+            weight,
+            sigma2=float(np.mean(residual**2)),
+            min_constraint_share=cfg.min_constraint_share,
+            min_direction_support=cfg.min_direction_support,
+            correlated_points=cfg.correlated_points,
+            pose=pose,
+            motion_share=cfg.motion_sigma_share,
         )

@@ -22,6 +22,11 @@ appropriate to include as an update"). The moving-average smoothing filter of se
 applied to both scans first (setting 0: none). Every setting is a parameter with the thesis's value
 as its default; the result is quantized to the bins, as the thesis's was. The prior is not used:
 the thesis had none.
+
+Beyond the thesis, a match says which axes the scans do not constrain (a hallway): from the
+normals of both scans' local line fits (:func:`.constraints.line_constraints`), as the improved
+matcher's refinement does from its correspondences; the covariance is not estimated (NaN),
+infinite along such an axis. The pose is the thesis's either way.
 """
 
 from __future__ import annotations
@@ -33,9 +38,11 @@ import numpy as np
 
 from ..checks import check_real_fields, expected
 from ..frames import rotation_2d, wrap_angle
+from ..prep.features import local_geometry
 from ..prep.filters import check_filter_setting, moving_average
 from ..scan import Scan
 from .base import Matcher, MatchFailure, MatchResult, MotionPrior, configured
+from .constraints import line_constraints
 from .correlation import circular_histogram, unique_argmax
 from .diagnostics import ThesisDiagnostics
 
@@ -154,18 +161,21 @@ class ThesisHistogramMatcher(Matcher):
     def __repr__(self) -> str:
         return f"ThesisHistogramMatcher({self.config})"
 
-    def prepare(self, scan: Scan) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Filtered points, their angle histogram and its spectrum (for the correlation)."""
+    def prepare(self, scan: Scan):
+        """Filtered points, their angle histogram and its spectrum (for the correlation), and the
+        normals and weights of the raw scan's local line fits (for the degeneracy report)."""
         closed = _closes_turn(scan)
         pts = moving_average(scan.points(), self.config.filter_setting, closed=closed)
         angles = segment_angles(pts, closed=closed)
         hist = circular_histogram(angles, 2.0 * math.pi, self.config.angle_bins)
-        return pts, hist, np.fft.rfft(hist)
+        geometry = local_geometry(scan)
+        on_lines = geometry.weight > 0
+        return pts, hist, np.fft.rfft(hist), geometry.normal[on_lines], geometry.weight[on_lines]
 
     def match_points(self, reference: Scan, current: Scan, prior: MotionPrior | None):
         cfg = self.config
-        p1, h1, s1 = self.prepared(reference)
-        p2, h2, s2 = self.prepared(current)
+        p1, h1, s1, n1, w1 = self.prepared(reference)
+        p2, h2, s2, n2, w2 = self.prepared(current)
         # The circular correlation (as correlation.circular_correlation) from the spectra kept
         # with the scans. Integer counts correlate to integers; rounding makes ties exact.
         rotation_curve = np.rint(np.fft.irfft(s1 * np.conj(s2), h1.size))
@@ -228,9 +238,15 @@ class ThesisHistogramMatcher(Matcher):
         quality = (
             float(1.0 - max(second, 0.0) / rotation_curve[k]) if rotation_curve[k] > 0 else 0.0
         )
+        constraints = line_constraints(
+            np.concatenate([n1, n2 @ rotation_2d(theta).T]), np.concatenate([w1, w2])
+        )
         return MatchResult(
             pose=np.array([translation[0], translation[1], theta]),
             usable=True,
             quality=quality,
+            degenerate_x=constraints.degenerate[0],
+            degenerate_y=constraints.degenerate[1],
+            covariance=constraints.covariance,
             diagnostics=diagnostics,
         )
