@@ -56,6 +56,8 @@ QUICK_HALLWAY_DURATION = 30.0  # the hallway's far end stops being seen after ab
 QUICK_LOG_SCANS = 500
 QUICK_TIMING_SECONDS = 3.0
 QUICK_TIMING_SCANS = 100
+FAMILY_RUNS = 12  # members of the scene family every matcher runs on (make bench runs 100)
+QUICK_FAMILY_RUNS = 3
 WORKERS = 2
 RESULTS_DIR = "../build/full/results"
 
@@ -74,6 +76,7 @@ from ladar_core.matchers import MATCHERS
 from ladar_core.plotting import use_book_style
 from ladar_core.vehicle import builtin_profile
 from support import beyond_the_thesis as ch
+from support import generality as family
 
 use_book_style()
 chapter_start = time.perf_counter()
@@ -306,6 +309,68 @@ plt.show()
 
 # %% tags=["hide-input"]
 Markdown(ch.ablation_verdicts(ablation))
+
+# %% [markdown]
+# ## On scenes and scanners no default was tuned on
+#
+# Every scene above is one the package's defaults were developed on. The scene family
+# (`ladar_core.sim.scene_family`) is not: each member, drawn from its seed, is a room, a room
+# with a corridor off it, a corridor (its end closed, open, or beyond range), or an open area
+# with a few walls, with chamfers, curved walls, notches, pillars and boxes; its scanner sees
+# 180°, 240°, 270° or 360° at 0.25–1° and 5–40 Hz with 0.5–3 cm of noise; its path runs at up to
+# 2 m/s, turns in place at up to 120°/s and wobbles in yaw. Every matcher runs with its default
+# odometry, and the drift is the largest position error over the run's minutes. The family's
+# first `FAMILY_RUNS` members run here (in quick mode `QUICK_FAMILY_RUNS`); `make bench` runs
+# 100 (`bench/generality.py`, `build/generality.json`).
+#
+# Some members cannot be measured by any matcher: in a featureless corridor whose end is out of
+# range, nothing in view tells how far the scanner moved along it. The truth says which
+# (`ladar_core.evaluation.observability`: noise-free scans at the true poses, and whether their
+# walls fix both axes); a run counts as *constrained* when at least 95 % of its scans do. On the
+# others the right answer is the degenerate flag, and what the table's last column checks:
+# of the usable matches, per axis not flagged, the share whose error is beyond 3σ of what the
+# match reports (a Gaussian leaves 0.3 %).
+
+# %%
+family_runs = family.family_runs(QUICK_FAMILY_RUNS if QUICK else FAMILY_RUNS, matchers, WORKERS)
+results["family"] = family.for_results(family_runs)
+family.family_table(family_runs, matchers)
+
+# %% tags=["hide-input"] mystnb={"figure": {"caption": "No thesis counterpart: the first members of the scene family, each scene's walls and its true path.", "name": "fig-11-family"}}
+family.plot_family(family_runs)
+plt.show()
+
+# %% tags=["hide-input"] mystnb={"figure": {"caption": "No thesis counterpart: every member's drift per matcher, filled where the scene constrains the motion, open where it does not; the bar is the median, the dotted line 10 cm/min.", "name": "fig-11-family-drift"}}
+family.plot_drift(family_runs, matchers)
+plt.show()
+
+# %% tags=["hide-input"] mystnb={"figure": {"caption": "No thesis counterpart: the default matcher's worst constrained members, its path and ICP's against the truth.", "name": "fig-11-family-worst"}}
+family.plot_worst(family.worst_runs(family_runs))
+plt.show()
+
+# %% tags=["remove-input"]
+for key, value in family.prose_values(family_runs, matchers).items():
+    glue(key, value, display=False)
+
+# %% [markdown]
+# Over the {glue:text}`ch11_family_runs` members ({glue:text}`ch11_family_constrained` of them
+# constrained) the default matcher drifts {glue:text}`ch11_family_all_histogram_median:.1f`
+# cm/min at the median and {glue:text}`ch11_family_all_histogram_p90:.0f` at the 90th
+# percentile, point-to-plane ICP {glue:text}`ch11_family_all_icp_median:.1f` and
+# {glue:text}`ch11_family_all_icp_p90:.0f`; on the constrained members the default matcher's
+# median is {glue:text}`ch11_family_constrained_histogram_median:.1f` cm/min. That is far from
+# the 0.1 cm/min of the 360° flights above, and from the goals set for the family (a median of
+# 1 cm/min, a 90th percentile of 5): the family's short, fast runs with 180° scanners at 5 Hz
+# are harder than anything the defaults were tuned on, and {numref}`fig-11-family-worst` shows
+# where it breaks (the worst constrained member, {glue:text}`ch11_family_worst_seed`, a
+# {glue:text}`ch11_family_worst_kind` scanned at {glue:text}`ch11_family_worst_rate` Hz).
+#
+# What holds is the self-check: of its usable, unflagged axes the default matcher has
+# {glue:text}`ch11_family_all_histogram_sigma_pct:.1f` % beyond 3σ, ICP
+# {glue:text}`ch11_family_all_icp_sigma_pct:.1f` % (the thesis-exact matcher reports no σ):
+# near, though not yet within, the 1 % that "usable" should allow. Their covariance counts the
+# residuals that share one line fit as one measurement, and adds a share of the motion for what
+# the residuals do not see (`ladar_core.matchers.constraints`).
 
 # %% [markdown]
 # ## Set against the thesis's own numbers

@@ -165,3 +165,19 @@ def test_refinement_is_worth_it_on_the_intel_log_too(logs):
     for rec in ablation.values():
         if "intel" in rec:
             assert rec["intel"]["relations"] == full["relations"]
+
+
+@pytest.mark.notebook
+def test_the_scene_family_runs_every_matcher_and_the_default_is_right_within_its_sigma(results):
+    runs = results["family"]
+    assert len(runs) >= 3
+    checked = beyond = 0
+    for run in runs:
+        assert set(run["matchers"]) == set(MATCHERS)
+        assert 0.0 <= run["observable_share"] <= 1.0
+        scored = run["matchers"]["histogram"]
+        checked += scored["axes_checked"]
+        beyond += scored["axes_beyond_3sigma"]
+    # Before its covariance counted the residuals of one line fit as one measurement, a fifth of
+    # the default matcher's axes were beyond 3σ on these members (measured 20 % over 30).
+    assert checked > 1000 and beyond / checked < 0.05
