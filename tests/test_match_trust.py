@@ -105,3 +105,31 @@ def test_the_default_matcher_is_right_within_its_sigma_and_the_check_catches_a_s
         ),
     )
     assert match_sigma_check(overconfident, truth).share > 0.2
+
+
+def test_a_near_tie_of_rotation_peaks_is_settled_by_the_points():
+    # Family member 2 (an open area, 240° at 5 Hz turning at 63°/s): between its scans 72 and 73
+    # the rotation correlation has two near-equal peaks, 4.4° (true) and 7.6°, the second a
+    # little higher. Refined from the higher peak alone the fit does not converge; refined from
+    # both, the better fit is usable and right within its σ.
+    from ladar_core.frames import relative
+    from ladar_core.sim.scene_family import family_member
+    from ladar_core.sim.simulate import simulate_run
+
+    member = family_member(2)
+    run = simulate_run(
+        member.scene,
+        member.trajectory,
+        member.sensor,
+        noise_sigma=member.noise_sigma,
+        rng=np.random.default_rng([2, 1]),
+        in_scan_motion=False,
+    )
+    truth = relative(run.truth.poses[72], run.truth.poses[73])
+    scans, prior = (run.scans[72], run.scans[73]), MotionPrior(pose=np.zeros(3))
+    assert not HistogramMatcher(rotation_rival_share=0.0).match(*scans, prior).usable
+    result = HistogramMatcher().match(*scans, prior)
+    assert result.usable
+    error = np.abs(result.pose - truth)
+    assert np.all(error < 3 * np.sqrt(np.diag(result.covariance)))
+    assert math.degrees(error[2]) < 1.0

@@ -124,6 +124,10 @@ class HistogramConfig:
         within ``ambiguity_margin``) and further than this from the first makes the match
         ambiguous: not taken.
     ambiguity_margin : float
+    rotation_rival_share : float
+        When the rotation peak stands less than this share above the highest turn outside its
+        lobe (its distinctness), that turn is refined as well and the fit with more of the
+        points on lines wins: two near-equal peaks are told apart by the points, not by height.
 
     A refined match that ends outside the search windows about the prior is not taken: the
     histogram step searched nothing there.
@@ -155,6 +159,7 @@ class HistogramConfig:
     motion_sigma_share: float = 0.05
     ambiguity_distance: float = 0.05
     ambiguity_margin: float = 0.05
+    rotation_rival_share: float = 0.1
 
     def __post_init__(self):
         positive = (
@@ -183,7 +188,10 @@ class HistogramConfig:
             check_real_fields(self, ("correlated_points",), low=1.0)
         check_real_fields(self, ("across_tolerance_deg",), low=0.0, high=90.0)
         check_real_fields(
-            self, ("min_linearity", "min_constraint_share", "min_inlier_share"), low=0.0, high=1.0
+            self,
+            ("min_linearity", "min_constraint_share", "min_inlier_share", "rotation_rival_share"),
+            low=0.0,
+            high=1.0,
         )
         check_integer_fields(self, ("half_window", "refine_iterations", "refine_max_points"), low=1)
         object.__setattr__(
@@ -336,6 +344,17 @@ class HistogramMatcher(Matcher):
                 diagnostics=diagnostics,
             )
         refined = self._refine(ref, cur, pose, prior_pose)
+        if distinctness < cfg.rotation_rival_share:
+            psi2 = self._runner_up(rotation_curve, psi, prior_pose[2], rotation_window)
+            if psi2 is not None:
+                translation2, _ = self._translation(
+                    side, cur, psi2, prior_pose[:2], translation_window, translation_sigma
+                )
+                rival = self._refine(ref, cur, np.array([*translation2, psi2]), prior_pose)
+                if not rival["failure"] and (
+                    refined["failure"] or rival["inlier_share"] > refined["inlier_share"]
+                ):
+                    refined = rival
         diagnostics = dataclasses.replace(diagnostics, **refined.pop("diagnostics"))
         if refined["failure"]:
             return MatchResult.unusable(refined["code"], refined["failure"], diagnostics)
@@ -379,6 +398,23 @@ class HistogramMatcher(Matcher):
         psi = wrap_angle((k + offset) * bin_width)
         distinctness = min(1.0, max(0.0, 1.0 - max(second, 0.0) / peak))
         return psi, curve, distinctness
+
+    def _runner_up(self, curve, psi: float, centre: float, half_width: float) -> float | None:
+        """The highest turn of the correlation ``curve`` within the window about ``centre``
+        that lies outside the peak's lobe about ``psi`` (radians), or None."""
+        cfg = self.config
+        n = self._angle_bins
+        bin_width = TWO_PI / n
+        reach = min(int(half_width / bin_width), n // 2)
+        lobe = round(math.radians(4.0 * cfg.angle_smoothing_deg + 1.0) / bin_width)
+        turns = round(centre / bin_width) + np.arange(-reach, reach + 1)
+        values = curve[turns % n]
+        apart = np.abs(wrap_angle(turns * bin_width - psi)) / bin_width
+        values = np.where(apart > lobe, values, -np.inf)
+        best = int(np.argmax(values))
+        if not np.isfinite(values[best]):
+            return None
+        return float(wrap_angle(turns[best] * bin_width))
 
     def _main_direction(self, ref: _Prepared) -> float:
         """Main wall direction alpha of the reference, radians in [-pi/4, pi/4)."""
