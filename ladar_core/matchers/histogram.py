@@ -117,13 +117,13 @@ class HistogramConfig:
         Share of the matched translation (turn) added in quadrature to the translation (rotation)
         σ: what the residuals do not see, in-scan motion left after compensation and walls
         sampled at other places from the moved scanner.
-
     ambiguity_distance : float
         A refined match further than this from the prior's translation, metres, is checked
         against the refinement run from the prior itself; a fit there as good (its inlier share
         within ``ambiguity_margin``) and further than this from the first makes the match
         ambiguous: not taken.
     ambiguity_margin : float
+        See ``ambiguity_distance``.
     rotation_rival_share : float
         When the rotation peak stands less than this share above the highest turn outside its
         lobe (its distinctness), that turn is refined as well and the fit with more of the
@@ -258,6 +258,8 @@ class HistogramMatcher(Matcher):
         self._shifts = np.where(shifts >= cfg.window / 2, shifts - cfg.window, shifts)
         self._across = math.cos(math.radians(90.0 - cfg.across_tolerance_deg))
         self._cos_normal_angle = math.cos(math.radians(cfg.max_normal_angle_deg))
+        # The rotation peak's lobe, bins: a rival peak lies beyond it.
+        self._rotation_lobe = round((4.0 * cfg.angle_smoothing_deg + 1.0) / cfg.angle_bin_deg)
         self._correlated_points = (
             2.0 * cfg.half_window + 1.0
             if cfg.correlated_points is None
@@ -376,11 +378,9 @@ class HistogramMatcher(Matcher):
         )
 
     def _rotation(self, ref: _Prepared, cur: _Prepared, centre: float, half_width: float, sigma):
-        cfg = self.config
         n = self._angle_bins
         bin_width = TWO_PI / n
         reach = min(int(half_width / bin_width), n // 2)
-        lobe = round(math.radians(4.0 * cfg.angle_smoothing_deg + 1.0) / bin_width)
         curve, k, offset, second = kernels.rotation_search(
             ref.angle_spectrum,
             cur.angle_spectrum,
@@ -390,7 +390,7 @@ class HistogramMatcher(Matcher):
             reach,
             bin_width,
             sigma,
-            lobe,
+            self._rotation_lobe,
         )
         peak = float(curve[k])
         if not peak > 1e-9 * max(ref.support, 1.0):
@@ -402,15 +402,13 @@ class HistogramMatcher(Matcher):
     def _runner_up(self, curve, psi: float, centre: float, half_width: float) -> float | None:
         """The highest turn of the correlation ``curve`` within the window about ``centre``
         that lies outside the peak's lobe about ``psi`` (radians), or None."""
-        cfg = self.config
         n = self._angle_bins
         bin_width = TWO_PI / n
         reach = min(int(half_width / bin_width), n // 2)
-        lobe = round(math.radians(4.0 * cfg.angle_smoothing_deg + 1.0) / bin_width)
         turns = round(centre / bin_width) + np.arange(-reach, reach + 1)
         values = curve[turns % n]
         apart = np.abs(wrap_angle(turns * bin_width - psi)) / bin_width
-        values = np.where(apart > lobe, values, -np.inf)
+        values = np.where(apart > self._rotation_lobe, values, -np.inf)
         best = int(np.argmax(values))
         if not np.isfinite(values[best]):
             return None
