@@ -110,3 +110,19 @@ def test_split_runs_refuses_points_and_bearings_of_different_lengths():
         split_runs(points, np.arange(4.0), gap_factor=6.0, min_gap=0.1)
     with pytest.raises(ValueError, match="points of shape"):
         split_runs(np.arange(5.0), np.arange(5.0), gap_factor=6.0, min_gap=0.1)
+
+
+def test_a_far_wall_gets_lines_when_the_reach_grows_with_the_beam_spacing():
+    # A 6 m wall 20 m ahead, seen at 1°: its returns lie 0.35 m apart, so no five of them fit in
+    # the default ±0.5 m of arc; with a reach of three beam spacings (±1.05 m) they do.
+    from ladar_core.sim.scene import Scene2D
+
+    wall = Scene2D(segments=[[(20.0, -3.0), (20.0, 3.0)]])
+    sensor = get_sensor("lms-200").replace(range_resolution=0.0)
+    scan = simulate_scan(wall, sensor, (0.0, 0.0, 0.0), noise_sigma=0.0)
+    assert scan.n_valid >= 15
+    assert not local_geometry(scan).weight.any()
+    reaching = local_geometry(scan, reach_beams=3.0)
+    on_lines = reaching.weight > 0
+    assert on_lines.sum() >= scan.n_valid - 6  # all but the ends
+    assert np.allclose(np.abs(reaching.normal[on_lines, 0]), 1.0, atol=1e-6)  # facing the scanner

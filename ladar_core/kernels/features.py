@@ -94,6 +94,7 @@ def line_fits(
     min_gap,
     min_neighbours,
     min_linearity,
+    reach_beams=0.0,
 ):
     """Total-least-squares line through each point's neighbours (see
     :func:`ladar_core.prep.features.local_geometry`).
@@ -118,7 +119,7 @@ def line_fits(
     for i in range(m - 1):
         arc[i + 1] = arc[i] + steps[i]
     for i in range(m):
-        arc[i] += run[i] * (2.0 * max_extent + 1.0)
+        arc[i] += run[i] * (2.0 * max_extent + 1.0 if reach_beams <= 0.0 else 1e6)
     # First pass: each neighbourhood's scatter matrix, and the chord from its first point to its
     # last (whether a line's orientation runs along the scan or against it). The neighbourhoods
     # [lo, hi) only move forward, so their sums are kept as points enter and leave, about an
@@ -131,12 +132,17 @@ def line_fits(
     lo = hi = 0
     ox = oy = sx = sy = sxx = syy = sxy = 0.0
     for i in range(m):
+        reach = max_extent
+        if reach_beams > 0.0 and m > 1:
+            a, b = max(i - 1, 0), min(i + 1, m - 1)
+            spacing = ranges[i] * abs(bearings[b] - bearings[a]) / (b - a)
+            reach = max(max_extent, reach_beams * spacing)
         new_lo = max(lo, i - half_window)
-        while arc[new_lo] < arc[i] - max_extent:
+        while arc[new_lo] < arc[i] - reach:
             new_lo += 1
         new_hi = max(hi, i + 1)
         end = min(i + half_window + 1, m)
-        while new_hi < end and arc[new_hi] <= arc[i] + max_extent:
+        while new_hi < end and arc[new_hi] <= arc[i] + reach:
             new_hi += 1
         if i % 16 == 0:
             ox, oy = x[i], y[i]

@@ -85,7 +85,7 @@ class HistogramConfig:
         Least summed weight of such points in each scan for an axis not to be degenerate.
     filter_setting : int
         Optional moving-average filter (the thesis's), points; 0 (default) for none.
-    half_window, max_extent, min_linearity
+    half_window, max_extent, reach_beams, min_linearity
         Local line fits, see :func:`.features.local_geometry`.
     refine : bool
         Point-to-line refinement after the histogram step.
@@ -145,6 +145,7 @@ class HistogramConfig:
     filter_setting: int = 0
     half_window: int = 5
     max_extent: float = 0.5
+    reach_beams: float = 0.0
     min_linearity: float = 0.8
     refine: bool = True
     refine_iterations: int = 10
@@ -281,6 +282,7 @@ class HistogramMatcher(Matcher):
             max_extent=cfg.max_extent,
             min_linearity=cfg.min_linearity,
             points=points,
+            reach_beams=cfg.reach_beams,
         )
         spectrum, support = kernels.angle_spectrum(
             geometry.direction, geometry.weight, self._angle_bins

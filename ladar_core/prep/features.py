@@ -96,6 +96,7 @@ def local_geometry(
     min_neighbours: int = 5,
     min_linearity: float = 0.8,
     points: np.ndarray | None = None,
+    reach_beams: float = 0.0,
 ) -> LocalGeometry:
     """Fit a line through each point's neighbours.
 
@@ -117,6 +118,11 @@ def local_geometry(
     points : numpy.ndarray, shape (m, 2), optional
         Points to use instead of the scan's valid points (for instance after smoothing); they must
         correspond to the valid beams in order.
+    reach_beams : float
+        When positive, a point's neighbours reach at least this many beam spacings at its range
+        (``reach_beams * r * dtheta``) along the scan, beyond ``max_extent``: a far wall, whose
+        points lie farther apart, still gets a line through ``min_neighbours`` of them. 0: the
+        reach is ``max_extent`` at every range.
 
     Returns
     -------
@@ -156,6 +162,7 @@ def local_geometry(
         float(min_gap),
         int(min_neighbours),
         float(min_linearity),
+        float(reach_beams),
     )
     return LocalGeometry(
         pts,
