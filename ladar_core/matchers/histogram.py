@@ -36,7 +36,7 @@ import numpy as np
 from .. import kernels
 from ..checks import check_integer_fields, check_real_fields, expected
 from ..frames import wrap_angle
-from ..prep.features import LocalGeometry, local_geometry
+from ..prep.features import DEFAULT_HALF_WINDOW, LocalGeometry, local_geometry
 from ..prep.filters import check_filter_setting, moving_average
 from ..scan import Scan
 from .base import Matcher, MatchFailure, MatchResult, MotionPrior, configured
@@ -143,7 +143,7 @@ class HistogramConfig:
     across_tolerance_deg: float = 20.0
     min_axis_support: float = 8.0
     filter_setting: int = 0
-    half_window: int = 5
+    half_window: int = DEFAULT_HALF_WINDOW
     max_extent: float = 0.5
     reach_beams: float = 0.0
     min_linearity: float = 0.8

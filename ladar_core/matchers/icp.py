@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from ..checks import check_choice_field, check_integer_fields, check_real_fields
-from ..prep.features import local_geometry
+from ..prep.features import DEFAULT_HALF_WINDOW, local_geometry
 from ..scan import Scan
 from ..sim.open3d_support import import_open3d
 from .base import Matcher, MatchFailure, MatchResult, MotionPrior, configured
@@ -53,7 +53,8 @@ class IcpConfig:
     min_constraint_share, min_direction_support, motion_sigma_share
         Weak directions and covariance, as :class:`.histogram.HistogramConfig`'s.
     correlated_points : float
-        Residuals that share one local line fit (the covariance is scaled up by it).
+        Residuals that share one local line fit (the covariance is scaled up by it): by default
+        the points of one fit of :func:`.features.local_geometry`, which ICP's scans use.
     """
 
     method: str = "point_to_plane"
@@ -64,7 +65,7 @@ class IcpConfig:
     min_fitness: float = 0.3
     min_constraint_share: float = MIN_CONSTRAINT_SHARE
     min_direction_support: float = MIN_DIRECTION_SUPPORT
-    correlated_points: float = 11.0
+    correlated_points: float = 2.0 * DEFAULT_HALF_WINDOW + 1.0
     motion_sigma_share: float = 0.05
 
     def __post_init__(self):

@@ -18,7 +18,11 @@ import numpy as np
 from .. import kernels
 from ..scan import Scan, beam_directions
 
-__all__ = ["LocalGeometry", "local_geometry", "split_runs"]
+__all__ = ["DEFAULT_HALF_WINDOW", "LocalGeometry", "local_geometry", "split_runs"]
+
+
+DEFAULT_HALF_WINDOW = 5
+"""Neighbours a side of each point's line fit by default (a fit spans ``2 * 5 + 1`` points)."""
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -89,7 +93,7 @@ def split_runs(points: np.ndarray, bearings: np.ndarray, *, gap_factor: float, m
 def local_geometry(
     scan: Scan,
     *,
-    half_window: int = 5,
+    half_window: int = DEFAULT_HALF_WINDOW,
     max_extent: float = 0.5,
     gap_factor: float = 6.0,
     min_gap: float = 0.1,
