@@ -94,11 +94,7 @@ def plot_family(runs: list[dict], count: int = 8):
             start_label=None,
             end_label=None,
         )
-        ax.set_title(
-            f"{p['seed']}: {p['kind']}, {p['fov_deg']:.0f}° at {p['resolution_deg']:g}°, "
-            f"{p['rate_hz']:g} Hz",
-            fontsize=9,
-        )
+        ax.set_title(f"{p['seed']}: {_scanner(p)}", fontsize=9)
         ax.set_xticks([])
         ax.set_yticks([])
     for ax in axes.flat[len(runs[:count]) :]:
@@ -154,13 +150,19 @@ def plot_worst(runs: list[dict], others=("icp",)):
                 end_label=None,
             )
         ax.set_title(
-            f"member {p['seed']}: {p['kind']}, {p['fov_deg']:.0f}° at {p['resolution_deg']:g}°, "
-            f"{p['rate_hz']:g} Hz, {p['speed_mps']:.1f} m/s, {p['turn_rate_dps']:.0f}°/s",
+            f"member {p['seed']}: {_scanner(p)}, {p['speed_mps']:.1f} m/s, "
+            f"{p['turn_rate_dps']:.0f}°/s",
             fontsize=9,
         )
         ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     return fig
+
+
+def _scanner(parameters: dict) -> str:
+    """A member's kind and scanner in words: "corridor, 180° at 1°, 5 Hz"."""
+    p = parameters
+    return f"{p['kind']}, {p['fov_deg']:.0f}° at {p['resolution_deg']:g}°, {p['rate_hz']:g} Hz"
 
 
 def prose_values(runs: list[dict], matchers) -> dict:
