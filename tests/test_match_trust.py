@@ -133,3 +133,12 @@ def test_a_near_tie_of_rotation_peaks_is_settled_by_the_points():
     error = np.abs(result.pose - truth)
     assert np.all(error < 3 * np.sqrt(np.diag(result.covariance)))
     assert math.degrees(error[2]) < 1.0
+
+
+def test_the_sigma_check_refuses_truths_or_flags_that_do_not_fit_the_run(ant_run):
+    od = run_odometry(ant_run.scans[:20], HistogramMatcher(), OdometryConfig())
+    truth = ant_run.truth.poses[od.indices]
+    with pytest.raises(ValueError, match="one true pose per scan used"):
+        match_sigma_check(od, truth[:-1])
+    with pytest.raises(ValueError, match="one select flag per scan used"):
+        match_sigma_check(od, truth, select=np.ones(5, dtype=bool))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from ladar_core.evaluation.observability import observable_scans
 from ladar_core.sim.scene import Scene2D, builtin_scene
@@ -24,3 +25,9 @@ def test_a_room_is_observable_everywhere_and_a_lone_wall_nowhere():
     assert observable_scans(ant, LD_OEM, poses).all()
     wall = Scene2D(segments=[[(-20, 0), (20, 0)]])
     assert not observable_scans(wall, LD_OEM, np.array([[0.0, 1.0, 0.3]])).any()
+
+
+@pytest.mark.parametrize("poses", [np.zeros((4, 2)), np.array([[1.0, np.nan, 0.0]])])
+def test_poses_that_are_not_finite_x_y_psi_are_refused(poses):
+    with pytest.raises(ValueError, match="poses"):
+        observable_scans(builtin_scene("ant"), LD_OEM, poses)

@@ -290,6 +290,11 @@ def match_sigma_check(result, truth_poses: ArrayLike, *, sigmas: float = 3.0, se
     Returns
     -------
     SigmaCheck
+
+    Raises
+    ------
+    ValueError
+        When there is not one true pose (one select flag) per scan used.
     """
     truth = check_poses(truth_poses, "truth poses")
     if truth.shape[0] != len(result.results):
@@ -297,6 +302,10 @@ def match_sigma_check(result, truth_poses: ArrayLike, *, sigmas: float = 3.0, se
             f"expected one true pose per scan used ({len(result.results)}), got {truth.shape[0]}"
         )
     keep = np.ones(truth.shape[0], dtype=bool) if select is None else np.asarray(select, bool)
+    if keep.shape != (truth.shape[0],):
+        raise ValueError(
+            f"expected one select flag per scan used ({truth.shape[0]}), got shape {keep.shape}"
+        )
     checked = np.zeros(3, dtype=int)
     beyond = np.zeros(3, dtype=int)
     for k, match in enumerate(result.results):

@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 
+from ..frames import check_poses
 from ..matchers.constraints import line_constraints
 from ..sim.scene import Scene2D
 from ..sim.sensors import SensorModel
@@ -44,8 +45,13 @@ def observable_scans(scene: Scene2D, sensor: SensorModel, poses: np.ndarray) -> 
     -------
     numpy.ndarray of bool, shape (K,)
         True where the walls in view fix the translation in every direction.
+
+    Raises
+    ------
+    ValueError
+        When the poses are not ``(..., 3)`` or not finite.
     """
-    poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+    poses = check_poses(poses, "poses").reshape(-1, 3)
     exact = sensor.replace(range_resolution=0.0)  # quantized ranges tilt the short pairs
     out = np.zeros(poses.shape[0], dtype=bool)
     for k, pose in enumerate(poses):
