@@ -96,6 +96,8 @@ def test_points_that_do_not_match_the_valid_beams_are_refused():
         ({"min_neighbours": 0}, "min_neighbours"),
         ({"max_extent": 0.0}, "max_extent"),
         ({"gap_factor": np.nan}, "gap_factor"),
+        ({"reach_beams": -1.0}, "reach_beams"),
+        ({"reach_beams": np.nan}, "reach_beams"),
     ],
 )
 def test_settings_the_fits_cannot_use_are_refused(setting, message):

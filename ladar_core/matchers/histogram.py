@@ -183,6 +183,7 @@ class HistogramConfig:
             "motion_sigma_share",
             "ambiguity_distance",
             "ambiguity_margin",
+            "reach_beams",
         )
         check_real_fields(self, non_negative, low=0.0)
         if self.correlated_points is not None:

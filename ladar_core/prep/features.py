@@ -144,6 +144,12 @@ def local_geometry(
     for name, value in (("max_extent", max_extent), ("gap_factor", gap_factor)):
         if not (math.isfinite(value) and value > 0):
             raise ValueError(f"Expected a positive {name}, got {value!r}")
+    if not (
+        isinstance(reach_beams, int | float | np.number)
+        and math.isfinite(reach_beams)
+        and reach_beams >= 0
+    ):
+        raise ValueError(f"Expected a finite reach_beams >= 0 beam spacings, got {reach_beams!r}")
     cos, sin = beam_directions(scan.angles)
     pts, ranges, bearings, beam_unit = kernels.valid_points(
         scan.ranges, cos, sin, scan.angles, scan.valid
